@@ -1,0 +1,40 @@
+//! The anti-windup auxiliary system (control.md; paper eq. 40):
+//! lambda1_dot = -c1 lambda1 + lambda2, lambda2_dot = -c2 lambda2 + B(y) du, du = sat(u) - u.
+//! It turns the part of the command the actuators could not deliver into a shift of the error
+//! coordinates phi1 = e1 - lambda1, phi2 = e2_hat - alpha - lambda2.
+use crate::Vector6;
+
+/// The gains c1, c2 of the auxiliary system (also the backstepping gains).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AuxiliarySystem {
+    /// c1 (diagonal).
+    pub c1: Vector6,
+    /// c2 (diagonal).
+    pub c2: Vector6,
+}
+
+impl AuxiliarySystem {
+    /// (lambda1_dot, lambda2_dot) given B(y) du.
+    #[inline]
+    pub fn derivative(&self, lambda1: &Vector6, lambda2: &Vector6, b_du: &Vector6) -> (Vector6, Vector6) {
+        (lambda2 - self.c1.component_mul(lambda1), b_du - self.c2.component_mul(lambda2))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decays_without_saturation() {
+        // du = 0: the system is linear with poles -c1, -c2, so lambda decays to zero.
+        let a = AuxiliarySystem { c1: Vector6::repeat(0.2), c2: Vector6::repeat(0.2) };
+        let (mut l1, mut l2) = (Vector6::repeat(1.0), Vector6::repeat(-1.0));
+        for _ in 0..200_000 {
+            let (d1, d2) = a.derivative(&l1, &l2, &Vector6::zeros());
+            l1 += d1 * 1e-3;
+            l2 += d2 * 1e-3;
+        }
+        assert!(l1.abs().max() < 1e-14 && l2.abs().max() < 1e-14);
+    }
+}

@@ -1,0 +1,76 @@
+//! Typed errors: a bad configuration names the field, the value and the allowed range; a step
+//! that cannot be taken says why (non-finite input, singular attitude) and changes nothing.
+use core::fmt;
+
+/// A configuration value outside its allowed range (model.md, control.md constraints).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConfigError {
+    /// Field name as it appears in the scenario file and the FMU variable table, e.g. `k2`.
+    pub field: &'static str,
+    /// Channel index (0-based) for vector-valued fields.
+    pub index: Option<usize>,
+    /// The offending value.
+    pub value: f64,
+    /// The allowed range, in words, e.g. `1 < k2 < 2`.
+    pub allowed: &'static str,
+}
+
+impl ConfigError {
+    pub(crate) const fn new(field: &'static str, value: f64, allowed: &'static str) -> Self {
+        Self { field, index: None, value, allowed }
+    }
+    pub(crate) const fn at(field: &'static str, index: usize, value: f64, allowed: &'static str) -> Self {
+        Self { field, index: Some(index), value, allowed }
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.index {
+            Some(i) => write!(f, "invalid {}[{}] = {}: allowed {}", self.field, i + 1, self.value, self.allowed),
+            None => write!(f, "invalid {} = {}: allowed {}", self.field, self.value, self.allowed),
+        }
+    }
+}
+
+/// Why a step was refused. The object that refused it is left exactly as it was.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepError {
+    /// An input (time, measurement, reference, step) was NaN or infinite; `what` names it.
+    NonFiniteInput {
+        /// Which input.
+        what: &'static str,
+    },
+    /// |theta| so close to 90 deg that R2 is singular (model.md, Kinematics).
+    SingularAttitude {
+        /// The pitch angle that was refused [rad].
+        theta: f64,
+    },
+    /// The step would have produced a non-finite state (e.g. a diverged run).
+    NonFiniteState,
+    /// A step size that is not strictly positive.
+    InvalidStep {
+        /// The refused step [s].
+        dt: f64,
+    },
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::NonFiniteInput { what } => write!(f, "non-finite input: {what}"),
+            StepError::SingularAttitude { theta } => write!(
+                f,
+                "singular attitude: theta = {theta} rad is within {} rad of +-90 deg, where R2 is not invertible",
+                crate::kinematics::SINGULAR_MARGIN
+            ),
+            StepError::NonFiniteState => write!(f, "the step produced a non-finite state (diverged)"),
+            StepError::InvalidStep { dt } => write!(f, "invalid step {dt} s: allowed dt > 0 and finite"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ConfigError {}
+#[cfg(feature = "std")]
+impl std::error::Error for StepError {}

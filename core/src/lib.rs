@@ -1,0 +1,99 @@
+//! # strato-core
+//!
+//! The observer-based robust finite-time tracking controller of the paper in
+//! `shared/paper/`, corrected and completed by `shared/spec/`:
+//!
+//! * the 6-DOF airship model ([`params`], [`kinematics`], [`dynamics`], [`plant`]; model.md),
+//! * the extended state observer ([`observer`]; control.md eqs. 16-19 corrected),
+//! * BNFTSMC with its anti-windup auxiliary system ([`bnftsmc`], [`auxiliary`]; eqs. 37-50),
+//! * the BSMC baseline ([`bsmc`]), saturation ([`saturation`]) and switching ([`switching`]),
+//! * the sampled-data [`controller::TrackingController`] every boundary crate wraps,
+//! * the paper's reference, disturbance, closed-loop [`simulation`] and [`metrics`] (scenario.md).
+//!
+//! `no_std` (with the default `std` feature off) and allocation-free in every step. All
+//! transcendental math goes through `libm` so that native, FMU, C and wasm runs are bit-for-bit
+//! equal. The crate knows nothing of FMI, C, JavaScript or files.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod auxiliary;
+pub mod bnftsmc;
+pub mod bsmc;
+pub mod controller;
+pub mod disturbance;
+pub mod dynamics;
+pub mod error;
+pub mod kinematics;
+pub mod metrics;
+pub mod noise;
+pub mod observer;
+pub mod params;
+pub mod plant;
+pub mod reference;
+pub mod rk4;
+pub mod saturation;
+pub mod scenario;
+pub mod simulation;
+pub mod switching;
+
+/// Six-vector of f64: x1 = (zeta, gamma), x2, nu, u, ...
+pub type Vector6 = nalgebra::Vector6<f64>;
+/// 6x6 matrix of f64 (M, R, B).
+pub type Matrix6 = nalgebra::Matrix6<f64>;
+/// Three-vector of f64.
+pub type Vector3 = nalgebra::Vector3<f64>;
+/// 3x3 matrix of f64.
+pub type Matrix3 = nalgebra::Matrix3<f64>;
+
+pub use controller::{ControlOutput, ControllerConfig, ControllerState, Law, TrackingController};
+pub use disturbance::Disturbance;
+pub use dynamics::Airship;
+pub use error::{ConfigError, StepError};
+pub use kinematics::Kinematics;
+pub use metrics::{Metrics, MetricsAccumulator};
+pub use params::{ModelParams, Preset};
+pub use plant::{Plant, PlantState};
+pub use reference::{Helix, Reference, ReferencePoint, ReferenceSource, SampledReference};
+pub use saturation::Saturation;
+pub use scenario::{InitialState, Measurement, Scenario};
+pub use simulation::{Sample, Simulation};
+pub use switching::Switching;
+
+/// Wraps an angle to [-pi, pi). Exactly the identity inside that interval, so wrapping never
+/// perturbs a run whose angles never leave it (control.md: yaw error wrapped).
+#[inline]
+pub fn wrap_angle(x: f64) -> f64 {
+    use core::f64::consts::PI;
+    if (-PI..PI).contains(&x) {
+        x
+    } else {
+        let two_pi = 2.0 * PI;
+        let w = x - two_pi * libm::floor((x + PI) / two_pi);
+        // Rounding can land exactly on +pi; keep the half-open interval.
+        if w >= PI { w - two_pi } else if w < -PI { w + two_pi } else { w }
+    }
+}
+
+/// Every component finite.
+#[inline]
+pub(crate) fn all_finite(v: &Vector6) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::PI;
+
+    #[test]
+    fn wrap_is_identity_inside_and_half_open() {
+        // Identity inside [-pi, pi) is what makes wrapped and unwrapped runs agree.
+        for x in [-PI, -1.0, 0.0, 1.0, PI - 1e-12] {
+            assert_eq!(wrap_angle(x), x);
+        }
+        assert!((wrap_angle(PI) + PI).abs() < 1e-15);
+        assert!((wrap_angle(3.0 * PI + 0.5) - (-PI + 0.5)).abs() < 1e-12);
+        assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
+    }
+}

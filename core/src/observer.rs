@@ -1,0 +1,139 @@
+//! Third-order extended state observer (control.md, "Extended state observer"; paper eqs. 16-19
+//! corrected): with e0 = y - x1_hat,
+//!
+//! ```text
+//! x1_hat_dot = x2_hat + beta1 e0
+//! x2_hat_dot = F(y, x2_hat) + B(y) sat(u) + D_hat + beta2 e0
+//! D_hat_dot  = beta3 e0,     beta1 = a1 h l, beta2 = a2 (h l)^2, beta3 = a3 (h l)^3
+//! ```
+//!
+//! The yaw component of e0 is wrapped to [-pi, pi) (the identity for |e0| < pi), so a yaw
+//! measurement wrapped by the sensor does not kick the observer by 2 pi.
+use crate::error::ConfigError;
+use crate::Vector6;
+
+/// Gains l, h, a1, a2, a3 and the derived betas.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observer {
+    /// beta1 = a1 h l.
+    pub beta1: f64,
+    /// beta2 = a2 (h l)^2.
+    pub beta2: f64,
+    /// beta3 = a3 (h l)^3.
+    pub beta3: f64,
+    bandwidth: f64,
+}
+
+/// Largest h l dt for which the sampled observer stays close to the continuous one (scenario.md).
+pub const MAX_SAMPLED_BANDWIDTH_STEP: f64 = 0.1;
+
+impl Observer {
+    /// Validates the gains (A Hurwitz: a1, a2, a3 > 0 and a1 a2 > a3; h > l > 0).
+    pub fn new(l: f64, h: f64, a1: f64, a2: f64, a3: f64) -> Result<Self, ConfigError> {
+        for (name, v) in [("l", l), ("h", h), ("a1", a1), ("a2", a2), ("a3", a3)] {
+            if !v.is_finite() {
+                return Err(ConfigError::new(name, v, "a finite number"));
+            }
+        }
+        if !(l > 0.0) {
+            return Err(ConfigError::new("l", l, "l > 0"));
+        }
+        if !(h > l) {
+            return Err(ConfigError::new("h", h, "h > l"));
+        }
+        if !(a1 > 0.0) {
+            return Err(ConfigError::new("a1", a1, "a1 > 0 (A Hurwitz)"));
+        }
+        if !(a2 > 0.0) {
+            return Err(ConfigError::new("a2", a2, "a2 > 0 (A Hurwitz)"));
+        }
+        if !(a3 > 0.0) {
+            return Err(ConfigError::new("a3", a3, "a3 > 0 (A Hurwitz)"));
+        }
+        if !(a1 * a2 > a3) {
+            return Err(ConfigError::new("a3", a3, "a3 < a1 a2 (A Hurwitz)"));
+        }
+        let hl = h * l;
+        Ok(Self { beta1: a1 * hl, beta2: a2 * hl * hl, beta3: a3 * hl * hl * hl, bandwidth: hl })
+    }
+
+    /// The observer bandwidth h l [rad/s].
+    pub fn bandwidth(&self) -> f64 {
+        self.bandwidth
+    }
+
+    /// The longest sample time for which h l dt <= 0.1 [s].
+    pub fn max_sample_time(&self) -> f64 {
+        MAX_SAMPLED_BANDWIDTH_STEP / self.bandwidth
+    }
+
+    /// True when sampling at dt biases the observer (h l dt > 0.1, scenario.md).
+    pub fn sample_time_too_long(&self, dt: f64) -> bool {
+        self.bandwidth * dt > MAX_SAMPLED_BANDWIDTH_STEP
+    }
+
+    /// Output error e0 = y - x1_hat, yaw wrapped.
+    #[inline]
+    pub fn output_error(y: &Vector6, x1_hat: &Vector6) -> Vector6 {
+        let mut e0 = y - x1_hat;
+        e0[5] = crate::wrap_angle(e0[5]);
+        e0
+    }
+
+    /// (x1_hat_dot, x2_hat_dot, D_hat_dot) given e0, F(y, x2_hat) and B(y) sat(u).
+    #[inline]
+    pub fn derivative(
+        &self,
+        e0: &Vector6,
+        x2_hat: &Vector6,
+        d_hat: &Vector6,
+        drift: &Vector6,
+        b_usat: &Vector6,
+    ) -> (Vector6, Vector6, Vector6) {
+        (x2_hat + e0 * self.beta1, drift + b_usat + d_hat + e0 * self.beta2, e0 * self.beta3)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_gains_give_the_spec_betas_and_poles() {
+        // control.md: h l = 500, poles h l eig(A).
+        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005).unwrap();
+        assert_eq!((o.beta1, o.beta2, o.beta3), (1500.0, 750000.0, 625000.0));
+        assert!((o.max_sample_time() - 2e-4).abs() < 1e-18);
+        assert!(o.sample_time_too_long(1e-3) && !o.sample_time_too_long(1e-4));
+    }
+
+    #[test]
+    fn non_hurwitz_gains_are_refused() {
+        assert_eq!(Observer::new(10.0, 5.0, 3.0, 3.0, 0.005).unwrap_err().field, "h");
+        assert_eq!(Observer::new(10.0, 50.0, 1.0, 1.0, 2.0).unwrap_err().field, "a3");
+        assert_eq!(Observer::new(10.0, 50.0, -1.0, 1.0, 0.1).unwrap_err().field, "a1");
+    }
+
+    #[test]
+    fn estimates_a_constant_disturbance() {
+        // A double integrator driven by a constant D: the linear ESO error system is Hurwitz with a
+        // constant input, so D_hat -> D and x2_hat -> x2 (F = 0, B = 0 here to isolate the observer).
+        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005).unwrap();
+        let d = Vector6::new(0.1, -0.2, 0.3, 1e-3, -2e-3, 5e-4);
+        let (mut x1, mut x2) = (Vector6::zeros(), Vector6::repeat(1.0));
+        let (mut x1h, mut x2h, mut dh) = (x1, Vector6::zeros(), Vector6::zeros());
+        let dt = 1e-5;
+        for _ in 0..4_000_000 {
+            let e0 = Observer::output_error(&x1, &x1h);
+            let (a, b, c) = o.derivative(&e0, &x2h, &dh, &Vector6::zeros(), &Vector6::zeros());
+            x1h += a * dt;
+            x2h += b * dt;
+            dh += c * dt;
+            x1 += x2 * dt;
+            x2 += d * dt;
+        }
+        // Slowest pole -0.835 rad/s: after 40 s the transient is e^-33 of its start.
+        assert!((dh - d).abs().max() < 1e-6, "{dh:?}");
+        assert!((x2h - x2).abs().max() < 1e-6);
+    }
+}

@@ -1,0 +1,185 @@
+//! The simulated airship: state (x1, nu) with x1_dot = R nu and
+//! nu_dot = M^-1 (f + u) + R^-1 (D(t) + d_extra) (model.md: the lumped disturbance D is an
+//! acceleration in x2 coordinates), integrated by RK4 with u held over the step.
+use crate::disturbance::Disturbance;
+use crate::dynamics::Airship;
+use crate::error::{ConfigError, StepError};
+use crate::kinematics::Kinematics;
+use crate::params::ModelParams;
+use crate::rk4::{rk4, OdeState};
+use crate::{all_finite, Vector6};
+use serde::{Deserialize, Serialize};
+
+/// Plant state: x1 = (zeta, gamma) in the earth frame and body velocities nu = (v, w).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlantState {
+    /// Position and attitude.
+    pub x1: Vector6,
+    /// Body linear and angular velocity.
+    pub nu: Vector6,
+}
+
+impl OdeState for PlantState {
+    #[inline]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        Self { x1: self.x1 + k.x1 * h, nu: self.nu + k.nu * h }
+    }
+}
+
+impl PlantState {
+    /// Every component finite.
+    pub fn is_finite(&self) -> bool {
+        all_finite(&self.x1) && all_finite(&self.nu)
+    }
+    /// x2 = R nu; errors at a singular attitude.
+    pub fn x2(&self) -> Result<Vector6, StepError> {
+        Ok(Kinematics::of_x1(&self.x1)?.r(&self.nu))
+    }
+}
+
+/// The airship with its disturbance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plant {
+    model: Airship,
+    /// The time-varying disturbance D(t).
+    pub disturbance: Disturbance,
+    /// A further acceleration in x2 coordinates (the FMU's `d` input), held constant.
+    pub extra: Vector6,
+}
+
+impl Plant {
+    /// Validates the parameters and the disturbance.
+    pub fn new(params: ModelParams, disturbance: Disturbance) -> Result<Self, ConfigError> {
+        disturbance.validate()?;
+        Ok(Self { model: Airship::new(params)?, disturbance, extra: Vector6::zeros() })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Airship {
+        &self.model
+    }
+
+    /// The total lumped disturbance at t, D(t) + d_extra.
+    pub fn lumped_disturbance(&self, t: f64) -> Vector6 {
+        self.disturbance.at(t) + self.extra
+    }
+
+    /// State derivative at (t, x) with the applied input u (body frame, already saturated).
+    #[inline]
+    pub fn derivative_with(&self, t: f64, x: &PlantState, kin: &Kinematics, u: &Vector6) -> PlantState {
+        PlantState {
+            x1: kin.r(&x.nu),
+            nu: self.model.nu_dot(kin, &x.nu, u) + kin.r_inv(&self.lumped_disturbance(t)),
+        }
+    }
+
+    /// State derivative at (t, x) with the applied input u.
+    pub fn derivative(&self, t: f64, x: &PlantState, u: &Vector6) -> Result<PlantState, StepError> {
+        let kin = Kinematics::of_x1(&x.x1)?;
+        Ok(self.derivative_with(t, x, &kin, u))
+    }
+
+    /// One RK4 step over [t, t + h) with u held; D at the stage times.
+    pub fn step(&self, t: f64, x: &PlantState, u: &Vector6, h: f64) -> Result<PlantState, StepError> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(StepError::InvalidStep { dt: h });
+        }
+        if !t.is_finite() {
+            return Err(StepError::NonFiniteInput { what: "t" });
+        }
+        if !all_finite(u) {
+            return Err(StepError::NonFiniteInput { what: "u" });
+        }
+        let next = rk4(t, x, h, |t, s| self.derivative(t, s, u))?;
+        if !next.is_finite() {
+            return Err(StepError::NonFiniteState);
+        }
+        Ok(next)
+    }
+
+    /// `substeps(h, max_step)` equal RK4 steps over [t, t + h) (the plant FMU's doStep).
+    pub fn advance(&self, t: f64, x: &PlantState, u: &Vector6, h: f64, max_step: f64) -> Result<PlantState, StepError> {
+        let n = crate::controller::substeps(h, max_step);
+        let hs = h / n as f64;
+        let mut s = *x;
+        for i in 0..n {
+            s = self.step(t + i as f64 * hs, &s, u, hs)?;
+        }
+        Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vector3;
+
+    fn plant_without(dist: Disturbance, buoyancy_offset: bool) -> Plant {
+        let mut p = ModelParams::strato80();
+        if !buoyancy_offset {
+            p.z_g = 0.0;
+        }
+        Plant::new(p, dist).unwrap()
+    }
+
+    #[test]
+    fn neutral_buoyancy_at_rest_stays_at_rest() {
+        // W = B, CG below CV, level and at rest: every force and moment vanishes (equilibrium).
+        let p = plant_without(Disturbance::None, true);
+        let mut x = PlantState { x1: Vector6::new(1.0, 2.0, -20000.0, 0.0, 0.0, 0.7), nu: Vector6::zeros() };
+        let x0 = x;
+        for k in 0..10_000 {
+            x = p.step(k as f64 * 1e-2, &x, &Vector6::zeros(), 1e-2).unwrap();
+        }
+        assert_eq!(x, x0);
+    }
+
+    #[test]
+    fn kinetic_energy_is_conserved_without_aero_and_offset() {
+        // With aerodynamics off (rho only enters f_A here), no CG offset and W = B, the Kirchhoff
+        // equations are conservative: nu^T M nu / 2 stays constant up to RK4 error.
+        let mut params = ModelParams::strato80();
+        params.z_g = 0.0;
+        params.cd0 = 0.0;
+        params.cy_beta = 0.0;
+        params.cl_alpha = 0.0;
+        params.clp = 0.0;
+        params.cmq = 0.0;
+        params.cnr = 0.0;
+        let p = Plant::new(params, Disturbance::None).unwrap();
+        let mut x = PlantState {
+            x1: Vector6::new(0.0, 0.0, -20000.0, 0.1, 0.2, 0.3),
+            nu: Vector6::new(4.5, 1.0, -0.5, 0.01, 0.02, -0.03),
+        };
+        let e0 = p.model().kinetic_energy(&x.nu);
+        for k in 0..20_000 {
+            x = p.step(k as f64 * 1e-2, &x, &Vector6::zeros(), 1e-2).unwrap();
+        }
+        let e1 = p.model().kinetic_energy(&x.nu);
+        assert!(((e1 - e0) / e0).abs() < 1e-9, "{e0} -> {e1}");
+    }
+
+    #[test]
+    fn drag_slows_a_coasting_ship() {
+        // Aerodynamics only dissipate: without input the kinetic energy falls.
+        let p = plant_without(Disturbance::None, true);
+        let mut x = PlantState { x1: Vector6::new(0.0, 0.0, -20000.0, 0.0, 0.0, 0.0), nu: Vector6::new(5.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+        let e0 = p.model().kinetic_energy(&x.nu);
+        for k in 0..1000 {
+            x = p.step(k as f64 * 0.1, &x, &Vector6::zeros(), 0.1).unwrap();
+        }
+        assert!(p.model().kinetic_energy(&x.nu) < e0);
+    }
+
+    #[test]
+    fn disturbance_enters_as_x2_acceleration() {
+        // At rest the only acceleration is D: x2_dot = R nu_dot = D.
+        let p = plant_without(Disturbance::default(), true);
+        let x = PlantState { x1: Vector6::new(0.0, 0.0, 0.0, 0.2, -0.3, 1.0), nu: Vector6::zeros() };
+        let kin = Kinematics::new(&Vector3::new(0.2, -0.3, 1.0)).unwrap();
+        let d = p.derivative(2.0, &x, &Vector6::zeros()).unwrap();
+        // Remove the pendulum moment (the only static force at this attitude).
+        let static_acc = kin.r(&(p.model().mass_inv() * p.model().forces(&kin, &Vector6::zeros())));
+        assert!((kin.r(&d.nu) - static_acc - p.disturbance.at(2.0)).abs().max() < 1e-12);
+    }
+}

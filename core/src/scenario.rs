@@ -1,0 +1,191 @@
+//! A closed-loop scenario (scenario.md): duration, step, measurement mode, initial state, the
+//! airship model (the controller's nominal model), an optional relative plant mismatch, the
+//! reference, the disturbance, measurement noise and every controller setting. Defaults are the
+//! paper's scenario; the serde form is the scenario file (TOML for the CLI, JSON for wasm).
+use crate::controller::ControllerConfig;
+use crate::disturbance::Disturbance;
+use crate::error::ConfigError;
+use crate::noise::MeasurementNoise;
+use crate::params::ModelParams;
+use crate::plant::PlantState;
+use crate::reference::Helix;
+use crate::Vector6;
+use serde::{Deserialize, Serialize};
+
+/// What the observer sees during a step (scenario.md, "Simulation semantics").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Measurement {
+    /// One RK4 step of plant, observer and auxiliary system together (the paper's analysis).
+    #[default]
+    Continuous,
+    /// The controller integrates with y_k held (a digital controller, the FMU, the C ABI).
+    Sampled,
+}
+
+impl Measurement {
+    /// `continuous` / `sampled`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Measurement::Continuous => "continuous",
+            Measurement::Sampled => "sampled",
+        }
+    }
+}
+
+/// Initial plant state (scenario.md): earth-frame position and attitude, body velocities.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialState {
+    /// zeta0 [m].
+    pub position: [f64; 3],
+    /// gamma0 = (phi, theta, psi) [rad].
+    pub attitude: [f64; 3],
+    /// v0 [m/s].
+    pub velocity: [f64; 3],
+    /// w0 [rad/s].
+    pub angular_velocity: [f64; 3],
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        Self {
+            position: [-40.0, 460.0, -19960.0],
+            attitude: [0.0; 3],
+            velocity: [4.5, 0.0, 0.0],
+            angular_velocity: [0.0; 3],
+        }
+    }
+}
+
+impl InitialState {
+    /// As a plant state.
+    pub fn state(&self) -> PlantState {
+        let (p, a, v, w) = (self.position, self.attitude, self.velocity, self.angular_velocity);
+        PlantState {
+            x1: Vector6::new(p[0], p[1], p[2], a[0], a[1], a[2]),
+            nu: Vector6::new(v[0], v[1], v[2], w[0], w[1], w[2]),
+        }
+    }
+}
+
+/// Relative deviation of each plant parameter from the nominal model: plant = model (1 + mismatch).
+/// The same keys as the model table; all zero by default (plant = nominal).
+pub type Mismatch = ModelParams;
+
+/// The zero mismatch.
+pub fn no_mismatch() -> Mismatch {
+    let mut m = ModelParams::strato80();
+    for (name, _) in ModelParams::strato80().fields() {
+        *m.field_mut(name).expect("own field") = 0.0;
+    }
+    m
+}
+
+/// A complete closed-loop scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Simulated time [s].
+    pub duration: f64,
+    /// Sample time and RK4 step [s].
+    pub dt: f64,
+    /// Measurement mode.
+    pub measurement: Measurement,
+    /// Initial plant state.
+    pub initial: InitialState,
+    /// The airship model: the controller's nominal model, and the plant's before mismatch.
+    pub model: ModelParams,
+    /// Relative plant mismatch per parameter.
+    #[serde(default = "no_mismatch")]
+    pub mismatch: Mismatch,
+    /// The desired trajectory.
+    pub reference: Helix,
+    /// The lumped disturbance.
+    pub disturbance: Disturbance,
+    /// Measurement noise on y.
+    pub noise: MeasurementNoise,
+    /// Controller gains, limits and law (its nominal model is `model`).
+    pub controller: ControllerConfig,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            duration: 200.0,
+            dt: 1e-3,
+            measurement: Measurement::Continuous,
+            initial: InitialState::default(),
+            model: ModelParams::strato80(),
+            mismatch: no_mismatch(),
+            reference: Helix::default(),
+            disturbance: Disturbance::default(),
+            noise: MeasurementNoise::default(),
+            controller: ControllerConfig::default(),
+        }
+    }
+}
+
+impl Scenario {
+    /// The plant parameters: model (1 + mismatch).
+    pub fn plant_params(&self) -> ModelParams {
+        let mut p = self.model;
+        for (name, rel) in self.mismatch.fields() {
+            if let Some(v) = p.field_mut(name) {
+                *v *= 1.0 + rel;
+            }
+        }
+        p
+    }
+
+    /// The controller configuration with the scenario's model as its nominal model.
+    pub fn controller_config(&self) -> ControllerConfig {
+        ControllerConfig { nominal: self.model, ..self.controller }
+    }
+
+    /// Number of samples: round(duration / dt).
+    pub fn steps(&self) -> u64 {
+        libm::round(self.duration / self.dt) as u64
+    }
+
+    /// Checks everything; the error names the field, the value and the allowed range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if !(self.duration >= 0.0 && self.duration.is_finite()) {
+            return Err(ConfigError::new("duration", self.duration, "duration >= 0 s and finite"));
+        }
+        if !(self.dt > 0.0 && self.dt <= 1.0) {
+            return Err(ConfigError::new("dt", self.dt, "0 < dt <= 1 s"));
+        }
+        if self.duration / self.dt > 1e12 {
+            return Err(ConfigError::new("duration", self.duration, "at most 1e12 steps of dt"));
+        }
+        let init = self.initial.state();
+        for i in 0..6 {
+            if !init.x1[i].is_finite() || !init.nu[i].is_finite() {
+                return Err(ConfigError::at("initial", i, init.x1[i] + init.nu[i], "finite numbers"));
+            }
+        }
+        if libm::cos(init.x1[4]).abs() < crate::kinematics::SINGULAR_MARGIN {
+            return Err(ConfigError::new("initial.attitude", init.x1[4], "|theta| away from 90 deg"));
+        }
+        for (name, v) in self.mismatch.fields() {
+            if !(v > -1.0 && v.is_finite()) {
+                return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)"));
+            }
+        }
+        for (name, v) in [
+            ("reference.radius", self.reference.radius),
+            ("reference.omega", self.reference.omega),
+            ("reference.climb_rate", self.reference.climb_rate),
+            ("reference.altitude", self.reference.altitude),
+        ] {
+            if !v.is_finite() {
+                return Err(ConfigError::new(name, v, "a finite number"));
+            }
+        }
+        self.disturbance.validate()?;
+        self.noise.validate()?;
+        self.controller_config().validate()?;
+        self.plant_params().validate()
+    }
+}

@@ -1,0 +1,289 @@
+//! The closed loop of scenario.md ("Simulation semantics") in both measurement modes, one sample
+//! per step, streaming each [`Sample`] to a caller's sink in constant memory.
+//!
+//! At t_k = k dt the controller reads y_k = x1(t_k) (+ noise), computes u_k, and sat(u_k) is held
+//! over [t_k, t_k + dt). `continuous`: one RK4 step of the joint state (plant, observer, auxiliary
+//! system) with the observer seeing the plant's x1 at each stage. `sampled`: the controller takes
+//! its own RK4 step with y_k held, the plant takes its own.
+use crate::controller::{ControlOutput, ControllerState, TrackingController};
+use crate::error::{ConfigError, StepError};
+use crate::kinematics::Kinematics;
+use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::noise::NoiseSource;
+use crate::plant::{Plant, PlantState};
+use crate::reference::{Reference, ReferenceSource};
+use crate::rk4::{rk4, OdeState};
+use crate::scenario::{Measurement, Scenario};
+use crate::Vector6;
+
+/// Everything recorded at one sample t_k (before the step from t_k).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// t_k [s].
+    pub t: f64,
+    /// Plant x1 = (zeta, gamma).
+    pub x1: Vector6,
+    /// Plant body velocities nu.
+    pub nu: Vector6,
+    /// Plant x2 = R nu.
+    pub x2: Vector6,
+    /// x1_d.
+    pub x1_d: Vector6,
+    /// x1_d_dot.
+    pub x1_d_dot: Vector6,
+    /// True tracking error x1 - x1_d (yaw wrapped).
+    pub e1: Vector6,
+    /// Unsaturated command u_k.
+    pub u_raw: Vector6,
+    /// Applied command sat(u_k).
+    pub u: Vector6,
+    /// Observer x2_hat.
+    pub x2_hat: Vector6,
+    /// Observer error x2 - x2_hat.
+    pub x2_err: Vector6,
+    /// True lumped disturbance D(t_k).
+    pub d: Vector6,
+    /// Observer D_hat.
+    pub d_hat: Vector6,
+    /// Sliding variable s.
+    pub s: Vector6,
+}
+
+impl Sample {
+    /// Column names of [`Sample::values`], for CSV headers and the wasm batch layout.
+    pub const COLUMNS: [&'static str; 79] = {
+        const fn six(p: &'static str) -> [&'static str; 6] {
+            [p, p, p, p, p, p]
+        }
+        let _ = six;
+        COLUMN_NAMES
+    };
+
+    /// All values in the order of [`Sample::COLUMNS`].
+    pub fn values(&self) -> [f64; 79] {
+        let mut out = [0.0; 79];
+        out[0] = self.t;
+        let groups = [
+            &self.x1, &self.nu, &self.x2, &self.x1_d, &self.x1_d_dot, &self.e1, &self.u_raw, &self.u, &self.x2_hat,
+            &self.x2_err, &self.d, &self.d_hat, &self.s,
+        ];
+        for (g, v) in groups.iter().enumerate() {
+            for i in 0..6 {
+                out[1 + 6 * g + i] = v[i];
+            }
+        }
+        out
+    }
+}
+
+const COLUMN_NAMES: [&str; 79] = [
+    "t",
+    "x", "y", "z", "phi", "theta", "psi",
+    "u", "v", "w", "p", "q", "r",
+    "dx", "dy", "dz", "dphi", "dtheta", "dpsi",
+    "x_d", "y_d", "z_d", "phi_d", "theta_d", "psi_d",
+    "dx_d", "dy_d", "dz_d", "dphi_d", "dtheta_d", "dpsi_d",
+    "e_x", "e_y", "e_z", "e_phi", "e_theta", "e_psi",
+    "uraw_Fx", "uraw_Fy", "uraw_Fz", "uraw_Mx", "uraw_My", "uraw_Mz",
+    "u_Fx", "u_Fy", "u_Fz", "u_Mx", "u_My", "u_Mz",
+    "est_dx", "est_dy", "est_dz", "est_dphi", "est_dtheta", "est_dpsi",
+    "esterr_dx", "esterr_dy", "esterr_dz", "esterr_dphi", "esterr_dtheta", "esterr_dpsi",
+    "D_x", "D_y", "D_z", "D_phi", "D_theta", "D_psi",
+    "Dhat_x", "Dhat_y", "Dhat_z", "Dhat_phi", "Dhat_theta", "Dhat_psi",
+    "s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi",
+];
+
+/// Plant and controller state integrated together in `continuous` mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct JointState {
+    plant: PlantState,
+    ctrl: ControllerState,
+}
+
+impl OdeState for JointState {
+    #[inline]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        Self { plant: self.plant.add_scaled(&k.plant, h), ctrl: self.ctrl.add_scaled(&k.ctrl, h) }
+    }
+}
+
+/// A running closed loop.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    scenario: Scenario,
+    plant: Plant,
+    controller: TrackingController,
+    initial_controller: TrackingController,
+    state: PlantState,
+    noise: NoiseSource,
+    k: u64,
+    steps: u64,
+    metrics: MetricsAccumulator,
+}
+
+impl Simulation {
+    /// Validates the scenario and builds the loop at t = 0.
+    pub fn new(scenario: &Scenario) -> Result<Self, ConfigError> {
+        scenario.validate()?;
+        let plant = Plant::new(scenario.plant_params(), scenario.disturbance)?;
+        let controller =
+            TrackingController::with_reference(&scenario.controller_config(), ReferenceSource::Helix(scenario.reference))?;
+        Ok(Self {
+            scenario: *scenario,
+            plant,
+            initial_controller: controller.clone(),
+            controller,
+            state: scenario.initial.state(),
+            noise: NoiseSource::new(scenario.noise),
+            k: 0,
+            steps: scenario.steps(),
+            metrics: MetricsAccumulator::new(scenario.dt),
+        })
+    }
+
+    /// Back to t = 0.
+    pub fn reset(&mut self) {
+        self.controller = self.initial_controller.clone();
+        self.state = self.scenario.initial.state();
+        self.noise = NoiseSource::new(self.scenario.noise);
+        self.k = 0;
+        self.metrics = MetricsAccumulator::new(self.scenario.dt);
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+    /// Current time t_k [s].
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.scenario.dt
+    }
+    /// Steps taken.
+    pub fn step_index(&self) -> u64 {
+        self.k
+    }
+    /// Steps the scenario asks for.
+    pub fn total_steps(&self) -> u64 {
+        self.steps
+    }
+    /// True once `duration` is covered.
+    pub fn is_finished(&self) -> bool {
+        self.k >= self.steps
+    }
+    /// The plant state.
+    pub fn plant_state(&self) -> &PlantState {
+        &self.state
+    }
+    /// The controller.
+    pub fn controller(&self) -> &TrackingController {
+        &self.controller
+    }
+    /// The plant.
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// The true tracking error at the current state.
+    pub fn tracking_error(&self) -> Vector6 {
+        let r = self.controller.reference().at(self.time());
+        let mut e = self.state.x1 - r.pos;
+        e[5] = crate::wrap_angle(e[5]);
+        e
+    }
+
+    /// The metrics so far, with the current state as the final one.
+    pub fn metrics(&self) -> Metrics {
+        self.metrics.finish(self.time(), &self.tracking_error())
+    }
+
+    /// One sample and one step of dt. A refused step (singular attitude, divergence) changes
+    /// nothing and says why.
+    pub fn step(&mut self) -> Result<Sample, StepError> {
+        let dt = self.scenario.dt;
+        let t = self.time();
+        let mut noise = self.noise;
+        let n = noise.next();
+        let y = self.state.x1 + n;
+        let mut ctrl = self.controller.clone();
+        ctrl.initialize(&y)?;
+        let out = ctrl.law(t, &y)?;
+        let kin = Kinematics::of_x1(&self.state.x1)?;
+        let x2 = kin.r(&self.state.nu);
+        let sample = self.sample(t, x2, &out, &ctrl);
+        let next = match self.scenario.measurement {
+            Measurement::Sampled => {
+                // Equal substeps of at most max_step, exactly as the FMUs do, so that a
+                // co-simulation at communication step dt reproduces this for any dt.
+                let max_step = ctrl.config().max_step;
+                ctrl.advance(&out, dt, max_step)?;
+                self.plant.advance(t, &self.state, &out.u, dt, max_step)?
+            }
+            Measurement::Continuous => {
+                let joint = JointState { plant: self.state, ctrl: *ctrl.state() };
+                let plant = &self.plant;
+                let c = &ctrl;
+                let noisy = !noise.is_zero();
+                let next = rk4(t, &joint, dt, |ts, s: &JointState| {
+                    let kin = Kinematics::of_x1(&s.plant.x1)?;
+                    let p = plant.derivative_with(ts, &s.plant, &kin, &out.u);
+                    let ym = s.plant.x1 + n;
+                    let kin_y = if noisy { Kinematics::of_x1(&ym)? } else { kin };
+                    let cd = c.state_derivative(&s.ctrl, &ym, &kin_y, &out);
+                    Ok::<_, StepError>(JointState { plant: p, ctrl: cd })
+                })?;
+                if !next.plant.is_finite() {
+                    return Err(StepError::NonFiniteState);
+                }
+                ctrl.set_state(next.ctrl, true).map_err(|_| StepError::NonFiniteState)?;
+                next.plant
+            }
+        };
+        // Commit only after every part of the step succeeded.
+        self.metrics.record(t, &sample.e1, &sample.u);
+        self.controller = ctrl;
+        self.state = next;
+        self.noise = noise;
+        self.k += 1;
+        Ok(sample)
+    }
+
+    fn sample(&self, t: f64, x2: Vector6, out: &ControlOutput, ctrl: &TrackingController) -> Sample {
+        let mut e1 = self.state.x1 - out.reference.pos;
+        e1[5] = crate::wrap_angle(e1[5]);
+        let st = ctrl.state();
+        Sample {
+            t,
+            x1: self.state.x1,
+            nu: self.state.nu,
+            x2,
+            x1_d: out.reference.pos,
+            x1_d_dot: out.reference.vel,
+            e1,
+            u_raw: out.u_raw,
+            u: out.u,
+            x2_hat: st.x2_hat,
+            x2_err: x2 - st.x2_hat,
+            d: self.plant.lumped_disturbance(t),
+            d_hat: st.d_hat,
+            s: out.s,
+        }
+    }
+
+    /// Runs up to `n` more steps (stopping at the end of the scenario), passing each sample to
+    /// `sink`. Returns the number of steps taken.
+    pub fn run_steps(&mut self, n: u64, mut sink: impl FnMut(&Sample)) -> Result<u64, StepError> {
+        let mut taken = 0;
+        while taken < n && !self.is_finished() {
+            let s = self.step()?;
+            sink(&s);
+            taken += 1;
+        }
+        Ok(taken)
+    }
+
+    /// Runs to the end of the scenario and returns the metrics.
+    pub fn run(&mut self, sink: impl FnMut(&Sample)) -> Result<Metrics, StepError> {
+        self.run_steps(u64::MAX, sink)?;
+        Ok(self.metrics())
+    }
+}
