@@ -102,6 +102,8 @@ pub struct ControllerConfig {
     /// Longest RK4 substep of the controller state when one call advances a long interval [s].
     pub max_step: f64,
     /// The controller's own (nominal) model; equals the plant unless a mismatch is wanted.
+    /// Not part of the `[controller]` table: a scenario's `[model]` is the nominal model.
+    #[serde(skip)]
     pub nominal: ModelParams,
     /// Initial x2_hat.
     pub x2_hat0: [f64; 6],

@@ -78,15 +78,19 @@ impl Disturbance {
 
     /// Checks the parameters are finite.
     pub fn validate(&self) -> Result<(), crate::ConfigError> {
+        self.validate_unlocated().map_err(|e| e.in_section("disturbance"))
+    }
+
+    fn validate_unlocated(&self) -> Result<(), crate::ConfigError> {
         use crate::ConfigError;
         match *self {
             Disturbance::None => Ok(()),
             Disturbance::Paper { scale, frequency_scale } => {
                 if !scale.is_finite() {
-                    return Err(ConfigError::new("disturbance.scale", scale, "a finite number"));
+                    return Err(ConfigError::new("scale", scale, "a finite number"));
                 }
                 if !frequency_scale.is_finite() {
-                    return Err(ConfigError::new("disturbance.frequency_scale", frequency_scale, "a finite number"));
+                    return Err(ConfigError::new("frequency_scale", frequency_scale, "a finite number"));
                 }
                 Ok(())
             }
@@ -94,7 +98,7 @@ impl Disturbance {
                 for (i, c) in channels.iter().enumerate() {
                     for v in [c.offset, c.amplitude, c.omega, c.phase] {
                         if !v.is_finite() {
-                            return Err(ConfigError::at("disturbance.channels", i, v, "finite offset, amplitude, omega and phase"));
+                            return Err(ConfigError::at("channels", i, v, "finite offset, amplitude, omega and phase"));
                         }
                     }
                 }

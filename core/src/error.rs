@@ -5,6 +5,8 @@ use core::fmt;
 /// A configuration value outside its allowed range (model.md, control.md constraints).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConfigError {
+    /// Section of the scenario file the field sits in (`controller`, `model`, ...), when known.
+    pub section: Option<&'static str>,
     /// Field name as it appears in the scenario file and the FMU variable table, e.g. `k2`.
     pub field: &'static str,
     /// Channel index (0-based) for vector-valued fields.
@@ -17,18 +19,32 @@ pub struct ConfigError {
 
 impl ConfigError {
     pub(crate) const fn new(field: &'static str, value: f64, allowed: &'static str) -> Self {
-        Self { field, index: None, value, allowed }
+        Self { section: None, field, index: None, value, allowed }
     }
     pub(crate) const fn at(field: &'static str, index: usize, value: f64, allowed: &'static str) -> Self {
-        Self { field, index: Some(index), value, allowed }
+        Self { section: None, field, index: Some(index), value, allowed }
+    }
+}
+
+impl ConfigError {
+    /// The same error, located in a section of the scenario file.
+    pub const fn in_section(mut self, section: &'static str) -> Self {
+        if self.section.is_none() {
+            self.section = Some(section);
+        }
+        self
     }
 }
 
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("invalid ")?;
+        if let Some(s) = self.section {
+            write!(f, "{s}.")?;
+        }
         match self.index {
-            Some(i) => write!(f, "invalid {}[{}] = {}: allowed {}", self.field, i + 1, self.value, self.allowed),
-            None => write!(f, "invalid {} = {}: allowed {}", self.field, self.value, self.allowed),
+            Some(i) => write!(f, "{}[{}] = {}: allowed {}", self.field, i + 1, self.value, self.allowed),
+            None => write!(f, "{} = {}: allowed {}", self.field, self.value, self.allowed),
         }
     }
 }

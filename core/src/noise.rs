@@ -22,7 +22,7 @@ impl MeasurementNoise {
     pub fn validate(&self) -> Result<(), crate::ConfigError> {
         for (i, &s) in self.std.iter().enumerate() {
             if !(s >= 0.0 && s.is_finite()) {
-                return Err(crate::ConfigError::at("noise.std", i, s, ">= 0 and finite"));
+                return Err(crate::ConfigError::at("std", i, s, ">= 0 and finite").in_section("noise"));
             }
         }
         Ok(())

@@ -150,6 +150,10 @@ impl Scenario {
 
     /// Checks everything; the error names the field, the value and the allowed range.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.validate_unlocated().map_err(|e| e.in_section("scenario"))
+    }
+
+    fn validate_unlocated(&self) -> Result<(), ConfigError> {
         if !(self.duration >= 0.0 && self.duration.is_finite()) {
             return Err(ConfigError::new("duration", self.duration, "duration >= 0 s and finite"));
         }
@@ -162,30 +166,32 @@ impl Scenario {
         let init = self.initial.state();
         for i in 0..6 {
             if !init.x1[i].is_finite() || !init.nu[i].is_finite() {
-                return Err(ConfigError::at("initial", i, init.x1[i] + init.nu[i], "finite numbers"));
+                return Err(ConfigError::at("position/attitude/velocity", i, init.x1[i] + init.nu[i], "finite numbers").in_section("initial"));
             }
         }
         if libm::cos(init.x1[4]).abs() < crate::kinematics::SINGULAR_MARGIN {
-            return Err(ConfigError::new("initial.attitude", init.x1[4], "|theta| away from 90 deg"));
+            return Err(ConfigError::at("attitude", 1, init.x1[4], "|theta| away from 90 deg").in_section("initial"));
         }
         for (name, v) in self.mismatch.fields() {
             if !(v > -1.0 && v.is_finite()) {
-                return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)"));
+                return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)").in_section("mismatch"));
             }
         }
         for (name, v) in [
-            ("reference.radius", self.reference.radius),
-            ("reference.omega", self.reference.omega),
-            ("reference.climb_rate", self.reference.climb_rate),
-            ("reference.altitude", self.reference.altitude),
+            ("radius", self.reference.radius),
+            ("omega", self.reference.omega),
+            ("climb_rate", self.reference.climb_rate),
+            ("altitude", self.reference.altitude),
         ] {
             if !v.is_finite() {
-                return Err(ConfigError::new(name, v, "a finite number"));
+                return Err(ConfigError::new(name, v, "a finite number").in_section("reference"));
             }
         }
         self.disturbance.validate()?;
         self.noise.validate()?;
-        self.controller_config().validate()?;
-        self.plant_params().validate()
+        self.model.validate().map_err(|e| e.in_section("model"))?;
+        self.controller_config().validate().map_err(|e| e.in_section("controller"))?;
+        // The model is valid, so an invalid plant comes from the mismatch.
+        self.plant_params().validate().map_err(|e| e.in_section("mismatch"))
     }
 }

@@ -51,13 +51,7 @@ pub struct Sample {
 
 impl Sample {
     /// Column names of [`Sample::values`], for CSV headers and the wasm batch layout.
-    pub const COLUMNS: [&'static str; 79] = {
-        const fn six(p: &'static str) -> [&'static str; 6] {
-            [p, p, p, p, p, p]
-        }
-        let _ = six;
-        COLUMN_NAMES
-    };
+    pub const COLUMNS: [&'static str; 79] = COLUMN_NAMES;
 
     /// All values in the order of [`Sample::COLUMNS`].
     pub fn values(&self) -> [f64; 79] {
@@ -116,6 +110,7 @@ pub struct Simulation {
     initial_controller: TrackingController,
     state: PlantState,
     noise: NoiseSource,
+    t: f64,
     k: u64,
     steps: u64,
     metrics: MetricsAccumulator,
@@ -135,6 +130,7 @@ impl Simulation {
             controller,
             state: scenario.initial.state(),
             noise: NoiseSource::new(scenario.noise),
+            t: 0.0,
             k: 0,
             steps: scenario.steps(),
             metrics: MetricsAccumulator::new(scenario.dt),
@@ -146,6 +142,7 @@ impl Simulation {
         self.controller = self.initial_controller.clone();
         self.state = self.scenario.initial.state();
         self.noise = NoiseSource::new(self.scenario.noise);
+        self.t = 0.0;
         self.k = 0;
         self.metrics = MetricsAccumulator::new(self.scenario.dt);
     }
@@ -154,9 +151,10 @@ impl Simulation {
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }
-    /// Current time t_k [s].
+    /// Current time t_k [s]. Time advances by adding dt (t_{k+1} = t_k + dt), exactly as a
+    /// co-simulation master or a fixed-rate C loop does, so that those runs match bit for bit.
     pub fn time(&self) -> f64 {
-        self.k as f64 * self.scenario.dt
+        self.t
     }
     /// Steps taken.
     pub fn step_index(&self) -> u64 {
@@ -243,6 +241,7 @@ impl Simulation {
         self.controller = ctrl;
         self.state = next;
         self.noise = noise;
+        self.t = t + dt;
         self.k += 1;
         Ok(sample)
     }
