@@ -1,0 +1,189 @@
+//! The JavaScript API (`wasm-bindgen`): class `Simulation` over [`LiveSimulation`], plus
+//! `columns()`. Scenarios and patches are JSON strings or plain objects with the TOML file's keys;
+//! metrics come back as the object `strato simulate --json` prints. Every refusal is a thrown JS
+//! `Error` carrying core's message (field, value, allowed range); nothing here panics.
+use crate::live_simulation::LiveSimulation;
+use js_sys::{Float64Array, JSON};
+use strato_core::Sample;
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TYPES: &'static str = r#"
+/** The metrics of a run, keys as `strato simulate --json` (scenario.md, "Metrics"). */
+export interface Metrics {
+  iae_pos: number; iae_att: number; itae_pos: number; itae_att: number;
+  ise_force: number; ise_torque: number; final_error: number[];
+  settle_1m: number | null; settle_0p1m: number | null; peak_u: number[]; tv_u: number[];
+}
+/** A scenario or a patch of one: the keys of the TOML scenario file (all optional). */
+export type ScenarioInput = string | Record<string, unknown> | undefined | null;
+"#;
+
+/// Reports Rust panics on the browser console (there should be none: a bug if one shows).
+#[wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+}
+
+/// Names of the 79 values of each sample in a `run` batch, in order.
+#[wasm_bindgen]
+pub fn columns() -> Vec<String> {
+    Sample::COLUMNS.iter().map(|c| (*c).to_owned()).collect()
+}
+
+/// A JS scenario value as JSON text: `undefined`/`null` = `{}`, a string as is, an object via
+/// `JSON.stringify` (so numbers keep every bit).
+fn json_text(value: &JsValue, what: &str) -> Result<String, JsError> {
+    if value.is_undefined() || value.is_null() {
+        return Ok("{}".to_owned());
+    }
+    if let Some(text) = value.as_string() {
+        return Ok(text);
+    }
+    if value.is_object() {
+        if let Ok(text) = JSON::stringify(value) {
+            return Ok(String::from(text));
+        }
+    }
+    Err(JsError::new(&format!("{what}: expected a JSON string or a plain object")))
+}
+
+fn parse(text: &str) -> JsValue {
+    // Our own serde_json output: always valid JSON.
+    JSON::parse(text).unwrap_or(JsValue::NULL)
+}
+
+fn js(result: Result<(), String>) -> Result<(), JsError> {
+    result.map_err(|e| JsError::new(&e))
+}
+
+/// The closed loop of a scenario, run step by step from JavaScript.
+#[wasm_bindgen(js_name = Simulation)]
+pub struct WasmSimulation {
+    live: LiveSimulation,
+}
+
+#[wasm_bindgen(js_class = Simulation)]
+impl WasmSimulation {
+    /// Builds the scenario (JSON string or object; omitted keys = the paper's scenario).
+    #[wasm_bindgen(constructor)]
+    pub fn new(#[wasm_bindgen(unchecked_param_type = "ScenarioInput")] scenario: JsValue) -> Result<WasmSimulation, JsError> {
+        let text = json_text(&scenario, "scenario")?;
+        let live = LiveSimulation::from_json(&text).map_err(|e| JsError::new(&e))?;
+        Ok(WasmSimulation { live })
+    }
+
+    /// Advances up to `n` steps and returns their samples (every `every`-th from t = 0, default
+    /// all) as one Float64Array of 79 values per sample (`columns()`). Empty once finished.
+    pub fn run(&mut self, n: u32, every: Option<u32>) -> Result<Float64Array, JsError> {
+        let batch = self.live.run(u64::from(n), u64::from(every.unwrap_or(1))).map_err(|e| JsError::new(&e))?;
+        Ok(Float64Array::from(batch))
+    }
+
+    /// Advances up to `n` steps keeping no samples; returns the steps taken.
+    pub fn advance(&mut self, n: u32) -> Result<u32, JsError> {
+        // At most n <= u32::MAX steps are taken, so the count fits.
+        self.live.advance(u64::from(n)).map(|k| k as u32).map_err(|e| JsError::new(&e))
+    }
+
+    /// The metrics so far (`strato simulate --json` keys), the current state as the final one.
+    #[wasm_bindgen(unchecked_return_type = "Metrics")]
+    pub fn metrics(&self) -> JsValue {
+        parse(&self.live.metrics_json())
+    }
+
+    /// The current scenario as an object with the TOML file's keys.
+    pub fn scenario(&self) -> JsValue {
+        parse(&crate::scenario_json::scenario_to_value(self.live.scenario()).to_string())
+    }
+
+    /// Back to t = 0 with the same scenario.
+    pub fn reset(&mut self) {
+        self.live.reset();
+    }
+
+    /// Merges a patch of scenario keys (e.g. `{duration: 60, controller: {k2: 1.1}}`); restarts.
+    pub fn patch(&mut self, #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] patch: JsValue) -> Result<(), JsError> {
+        let text = json_text(&patch, "patch")?;
+        js(self.live.patch(&text))
+    }
+
+    /// Merges controller keys (`{k1, k2, l, h, r1: [..6], ...}`); restarts.
+    #[wasm_bindgen(js_name = setGains)]
+    pub fn set_gains(&mut self, #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] gains: JsValue) -> Result<(), JsError> {
+        let text = json_text(&gains, "gains")?;
+        js(self.live.set_gains(&text))
+    }
+
+    /// `"bnftsmc"` or `"bsmc"`; restarts.
+    #[wasm_bindgen(js_name = setLaw)]
+    pub fn set_law(&mut self, law: &str) -> Result<(), JsError> {
+        js(self.live.set_law(law))
+    }
+
+    /// `"strato80"` or `"haa230"`; restarts.
+    #[wasm_bindgen(js_name = setPreset)]
+    pub fn set_preset(&mut self, preset: &str) -> Result<(), JsError> {
+        js(self.live.set_preset(preset))
+    }
+
+    /// `"continuous"` or `"sampled"`; restarts.
+    #[wasm_bindgen(js_name = setMeasurement)]
+    pub fn set_measurement(&mut self, measurement: &str) -> Result<(), JsError> {
+        js(self.live.set_measurement(measurement))
+    }
+
+    /// Sample time and RK4 step [s]; restarts.
+    #[wasm_bindgen(js_name = setDt)]
+    pub fn set_dt(&mut self, dt: f64) -> Result<(), JsError> {
+        js(self.live.set_dt(dt))
+    }
+
+    /// Simulated time [s]; restarts.
+    #[wasm_bindgen(js_name = setDuration)]
+    pub fn set_duration(&mut self, duration: f64) -> Result<(), JsError> {
+        js(self.live.set_duration(duration))
+    }
+
+    /// Amplitude factor of the paper's disturbance; restarts.
+    #[wasm_bindgen(js_name = setDisturbanceScale)]
+    pub fn set_disturbance_scale(&mut self, scale: f64) -> Result<(), JsError> {
+        js(self.live.set_disturbance_scale(scale))
+    }
+
+    /// Actuator limits as a factor of the constructor scenario's limits; restarts.
+    #[wasm_bindgen(js_name = setLimitScale)]
+    pub fn set_limit_scale(&mut self, k: f64) -> Result<(), JsError> {
+        js(self.live.set_limit_scale(k))
+    }
+
+    /// Reference positions x, y, z at `points` times spread over the duration.
+    #[wasm_bindgen(js_name = referencePath)]
+    pub fn reference_path(&self, points: u32) -> Float64Array {
+        Float64Array::from(&self.live.reference_path(points)[..])
+    }
+
+    /// Current time t_k [s].
+    #[wasm_bindgen(getter)]
+    pub fn time(&self) -> f64 {
+        self.live.simulation().time()
+    }
+
+    /// Steps taken.
+    #[wasm_bindgen(getter, js_name = stepIndex)]
+    pub fn step_index(&self) -> f64 {
+        self.live.simulation().step_index() as f64
+    }
+
+    /// Steps of the whole scenario.
+    #[wasm_bindgen(getter, js_name = totalSteps)]
+    pub fn total_steps(&self) -> f64 {
+        self.live.simulation().total_steps() as f64
+    }
+
+    /// True once the duration is covered.
+    #[wasm_bindgen(getter)]
+    pub fn finished(&self) -> bool {
+        self.live.simulation().is_finished()
+    }
+}

@@ -1,0 +1,300 @@
+//! The closed loop a page drives: a validated [`Scenario`], the core [`Simulation`] built from it,
+//! and a reusable buffer that receives sample batches (79 columns each, [`Sample::COLUMNS`]).
+//!
+//! Every setter builds the modified scenario, lets core validate it and build a fresh
+//! simulation, and only then replaces the current one: a refused value leaves the run exactly as
+//! it was, and an accepted one restarts it at t = 0 (a controller changed mid-run would not be the
+//! scenario any more, and its metrics could not be compared with the CLI's).
+use crate::scenario_json::{patched, scenario_from_json};
+use serde::de::DeserializeOwned;
+use strato_core::{Disturbance, Metrics, Preset, Reference, Sample, Saturation, Scenario, Simulation};
+
+/// Values per sample in a batch.
+pub const COLUMNS: usize = Sample::COLUMNS.len();
+
+/// A running scenario with its sample buffer.
+#[derive(Debug, Clone)]
+pub struct LiveSimulation {
+    /// The scenario as given at construction: limit scales are relative to its limits.
+    base: Scenario,
+    simulation: Simulation,
+    batch: Vec<f64>,
+}
+
+impl LiveSimulation {
+    /// Validates the scenario and starts it at t = 0.
+    pub fn new(scenario: &Scenario) -> Result<Self, String> {
+        let simulation = Simulation::new(scenario).map_err(|e| e.to_string())?;
+        Ok(Self { base: *scenario, simulation, batch: Vec::new() })
+    }
+
+    /// From a JSON scenario with the TOML file's keys (`{}` = the paper's scenario).
+    pub fn from_json(text: &str) -> Result<Self, String> {
+        Self::new(&scenario_from_json(text)?)
+    }
+
+    /// The current scenario.
+    pub fn scenario(&self) -> &Scenario {
+        self.simulation.scenario()
+    }
+
+    /// The core simulation.
+    pub fn simulation(&self) -> &Simulation {
+        &self.simulation
+    }
+
+    /// Advances up to `n` steps (never past the end of the scenario) and returns the samples of
+    /// those steps, every `every`-th one counted from t = 0 (1 = all), 79 values each. The
+    /// metrics always cover every step, whatever is returned.
+    pub fn run(&mut self, n: u64, every: u64) -> Result<&[f64], String> {
+        let every = every.max(1);
+        let mut k = self.simulation.step_index();
+        let remaining = self.simulation.total_steps() - k.min(self.simulation.total_steps());
+        let kept = n.min(remaining).div_ceil(every) as usize + 1;
+        self.batch.clear();
+        // Grow once per batch, never inside the step loop.
+        self.batch.reserve(kept.saturating_mul(COLUMNS).min(1 << 24));
+        let batch = &mut self.batch;
+        self.simulation
+            .run_steps(n, |s| {
+                if k % every == 0 {
+                    batch.extend_from_slice(&s.values());
+                }
+                k += 1;
+            })
+            .map_err(|e| e.to_string())?;
+        Ok(&self.batch)
+    }
+
+    /// Advances up to `n` steps without keeping samples; returns the steps taken.
+    pub fn advance(&mut self, n: u64) -> Result<u64, String> {
+        self.simulation.run_steps(n, |_| {}).map_err(|e| e.to_string())
+    }
+
+    /// The metrics so far (the current state as the final one), as `strato simulate --json`.
+    pub fn metrics(&self) -> Metrics {
+        self.simulation.metrics()
+    }
+
+    /// [`Self::metrics`] as the CLI's JSON object.
+    pub fn metrics_json(&self) -> String {
+        // Metrics are numbers, arrays and nulls: serialization cannot fail.
+        serde_json::to_string(&self.metrics()).unwrap_or_default()
+    }
+
+    /// Back to t = 0 with the same scenario.
+    pub fn reset(&mut self) {
+        self.simulation.reset();
+    }
+
+    /// Replaces the scenario (validated by core); on error nothing changes.
+    pub fn set_scenario(&mut self, scenario: &Scenario) -> Result<(), String> {
+        self.simulation = Simulation::new(scenario).map_err(|e| e.to_string())?;
+        Ok(())
+    }
+
+    /// Merges a JSON patch of scenario keys into the current scenario.
+    pub fn patch(&mut self, patch: &str) -> Result<(), String> {
+        let next = patched(self.scenario(), patch)?;
+        self.set_scenario(&next)
+    }
+
+    /// Merges a JSON object of controller keys (`{"k1": 1.3, "r1": [...]}`) into the controller.
+    pub fn set_gains(&mut self, gains: &str) -> Result<(), String> {
+        self.patch(&format!("{{\"controller\": {gains}}}"))
+    }
+
+    /// `bnftsmc` or `bsmc`.
+    pub fn set_law(&mut self, law: &str) -> Result<(), String> {
+        let mut s = *self.scenario();
+        s.controller.law = parse_name("law", law)?;
+        self.set_scenario(&s)
+    }
+
+    /// `strato80` or `haa230`: the model (the plant and the controller's nominal model).
+    pub fn set_preset(&mut self, preset: &str) -> Result<(), String> {
+        let preset: Preset = parse_name("preset", preset)?;
+        let mut s = *self.scenario();
+        s.model = preset.params();
+        self.set_scenario(&s)
+    }
+
+    /// `continuous` or `sampled`.
+    pub fn set_measurement(&mut self, measurement: &str) -> Result<(), String> {
+        let mut s = *self.scenario();
+        s.measurement = parse_name("measurement", measurement)?;
+        self.set_scenario(&s)
+    }
+
+    /// Sample time and RK4 step [s].
+    pub fn set_dt(&mut self, dt: f64) -> Result<(), String> {
+        let mut s = *self.scenario();
+        s.dt = dt;
+        self.set_scenario(&s)
+    }
+
+    /// Simulated time [s].
+    pub fn set_duration(&mut self, duration: f64) -> Result<(), String> {
+        let mut s = *self.scenario();
+        s.duration = duration;
+        self.set_scenario(&s)
+    }
+
+    /// Amplitude factor of the paper's disturbance (eq. 60); any other disturbance becomes the
+    /// paper's at that scale.
+    pub fn set_disturbance_scale(&mut self, scale: f64) -> Result<(), String> {
+        let mut s = *self.scenario();
+        let frequency_scale = match s.disturbance {
+            Disturbance::Paper { frequency_scale, .. } => frequency_scale,
+            _ => 1.0,
+        };
+        s.disturbance = Disturbance::Paper { scale, frequency_scale };
+        self.set_scenario(&s)
+    }
+
+    /// Actuator limits as a factor of the limits of the scenario given at construction.
+    pub fn set_limit_scale(&mut self, k: f64) -> Result<(), String> {
+        let base = Saturation { u_max: self.base.controller.u_max, u_min: self.base.controller.u_min };
+        let scaled = base.scaled(k);
+        let mut s = *self.scenario();
+        s.controller.u_max = scaled.u_max;
+        s.controller.u_min = scaled.u_min;
+        self.set_scenario(&s)
+    }
+
+    /// The reference position (x, y, z) at `points` evenly spaced times over [0, duration],
+    /// evaluated by core's reference (the 3-D view draws it ahead of the airship).
+    pub fn reference_path(&self, points: u32) -> Vec<f64> {
+        let n = points.max(2) as usize;
+        let reference = self.simulation.controller().reference();
+        let span = self.scenario().duration;
+        let mut out = Vec::with_capacity(3 * n);
+        for i in 0..n {
+            let p = reference.at(span * i as f64 / (n - 1) as f64).pos;
+            out.extend_from_slice(&[p[0], p[1], p[2]]);
+        }
+        out
+    }
+}
+
+/// A lower-case name of a serde enum, with the allowed names in the error.
+fn parse_name<T: DeserializeOwned>(field: &str, name: &str) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::String(name.to_owned()))
+        .map_err(|e| format!("invalid {field} = {name:?}: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use strato_core::{Law, Measurement};
+
+    fn short() -> Scenario {
+        Scenario { duration: 2.0, ..Scenario::default() }
+    }
+
+    #[test]
+    fn metrics_equal_core_bit_for_bit() {
+        // The wrapper adds nothing to the loop: its metrics are core's, exactly.
+        for measurement in [Measurement::Continuous, Measurement::Sampled] {
+            let s = Scenario { measurement, ..short() };
+            let mut live = LiveSimulation::new(&s).unwrap();
+            while live.run(333, 7).unwrap().len() > 0 {}
+            let mut sim = Simulation::new(&s).unwrap();
+            let m = sim.run(|_| {}).unwrap();
+            assert_eq!(live.metrics(), m);
+            assert_eq!(live.metrics_json(), serde_json::to_string(&m).unwrap());
+        }
+    }
+
+    #[test]
+    fn batches_hold_every_kth_sample_in_column_order() {
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        let b = live.run(10, 1).unwrap().to_vec();
+        assert_eq!(b.len(), 10 * COLUMNS);
+        let mut sim = Simulation::new(&short()).unwrap();
+        let mut direct = Vec::new();
+        sim.run_steps(25, |s| direct.push(s.values())).unwrap();
+        assert_eq!(&b[..COLUMNS], &direct[0][..]);
+        assert_eq!(&b[9 * COLUMNS..], &direct[9][..]);
+        // Decimation counts from t = 0 across batches: steps 10..25 keep 10, 15, 20.
+        let b = live.run(15, 5).unwrap().to_vec();
+        assert_eq!(b.len(), 3 * COLUMNS);
+        assert_eq!(&b[..COLUMNS], &direct[10][..]);
+        assert_eq!(&b[2 * COLUMNS..], &direct[20][..]);
+    }
+
+    #[test]
+    fn run_stops_at_the_end_of_the_scenario() {
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        assert_eq!(live.advance(u64::MAX).unwrap(), 2000);
+        assert!(live.simulation().is_finished());
+        assert!(live.run(10, 1).unwrap().is_empty());
+    }
+
+    #[test]
+    fn reset_reproduces_the_run() {
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        live.advance(u64::MAX).unwrap();
+        let first = live.metrics();
+        live.reset();
+        assert_eq!(live.simulation().step_index(), 0);
+        live.advance(u64::MAX).unwrap();
+        assert_eq!(live.metrics(), first);
+    }
+
+    #[test]
+    fn setters_change_the_scenario_and_restart() {
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        live.advance(100).unwrap();
+        live.set_law("bsmc").unwrap();
+        assert_eq!(live.scenario().controller.law, Law::Bsmc);
+        assert_eq!(live.simulation().step_index(), 0, "a setter restarts the run");
+        live.set_measurement("sampled").unwrap();
+        live.set_dt(0.01).unwrap();
+        live.set_preset("haa230").unwrap();
+        live.set_disturbance_scale(3.0).unwrap();
+        live.set_limit_scale(0.5).unwrap();
+        live.set_gains(r#"{"k1": 1.3, "eta": [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]}"#).unwrap();
+        let s = *live.scenario();
+        assert_eq!(s.measurement, Measurement::Sampled);
+        assert_eq!(s.dt, 0.01);
+        assert_eq!(s.model, Preset::Haa230.params());
+        assert_eq!(s.disturbance, Disturbance::Paper { scale: 3.0, frequency_scale: 1.0 });
+        assert_eq!(s.controller.u_max[0], 0.5 * Scenario::default().controller.u_max[0]);
+        assert_eq!(s.controller.u_min[5], 0.5 * Scenario::default().controller.u_min[5]);
+        assert_eq!((s.controller.k1, s.controller.eta[3]), (1.3, 0.1));
+        // The limit scale is relative to the original limits, not compounding.
+        live.set_limit_scale(0.5).unwrap();
+        assert_eq!(live.scenario().controller.u_max[0], 0.5 * Scenario::default().controller.u_max[0]);
+    }
+
+    #[test]
+    fn refused_values_name_field_value_range_and_change_nothing() {
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        live.advance(50).unwrap();
+        let before = (*live.scenario(), live.simulation().step_index(), live.metrics());
+        for (result, want) in [
+            (live.set_gains(r#"{"k2": 2.5}"#), "k2 = 2.5: allowed 1 < k2 < 2"),
+            (live.set_dt(0.0), "dt = 0: allowed 0 < dt <= 1 s"),
+            (live.set_limit_scale(0.0), "u_max[1] = 0: allowed u_max > u_min"),
+            (live.set_duration(f64::NAN), "duration = NaN"),
+        ] {
+            let e = result.unwrap_err();
+            assert!(e.starts_with("invalid ") && e.contains(want), "{e} should name {want}");
+        }
+        assert!(live.set_law("pid").unwrap_err().contains("`bnftsmc`"));
+        assert!(live.set_preset("zeppelin").unwrap_err().contains("`haa230`"));
+        assert!(live.set_measurement("often").unwrap_err().contains("`sampled`"));
+        assert!(live.set_gains(r#"{"kk": 1}"#).unwrap_err().contains("unknown field `kk`"));
+        assert_eq!((*live.scenario(), live.simulation().step_index(), live.metrics()), before);
+    }
+
+    #[test]
+    fn reference_path_follows_cores_helix() {
+        let live = LiveSimulation::new(&short()).unwrap();
+        let p = live.reference_path(3);
+        let r = live.simulation().controller().reference().at(1.0).pos;
+        assert_eq!(p.len(), 9);
+        assert_eq!(&p[3..6], &[r[0], r[1], r[2]]);
+    }
+}
