@@ -1,0 +1,272 @@
+//! `strato_airship`: an opaque handle on core's simulated airship (plant and its disturbance) so
+//! that a C program can close the loop without Rust. `strato_airship_step` is the plant half of
+//! the native `sampled` loop: RK4 substeps of at most max_step with u held, D(t) at stage times.
+use crate::boundary::{boundary, try_mut, try_out, try_ref, try_vec6, write_c_text, write_vec6, FixedText};
+use crate::config_error::{report, strato_config_error, Refusal};
+use crate::model::strato_model_params;
+use crate::status::strato_status;
+use core::ffi::c_char;
+use core::fmt::Write;
+use strato_core::{Disturbance, InitialState, ModelParams, Plant, PlantState, StepError, Vector6};
+
+/// `disturbance`: none.
+pub const STRATO_DISTURBANCE_NONE: i32 = 0;
+/// `disturbance`: the paper's eq. 60, scaled (the default).
+pub const STRATO_DISTURBANCE_PAPER: i32 = 1;
+
+/// Everything an airship is built from. Start from `strato_airship_config_default`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct strato_airship_config {
+    /// Physical parameters (the plant's, which may differ from the controller's nominal model).
+    pub params: strato_model_params,
+    /// Initial x1 = (x, y, z [m], phi, theta, psi [rad]) in the earth frame.
+    pub initial_x1: [f64; 6],
+    /// Initial body velocities nu = (u, v, w [m/s], p, q, r [rad/s]).
+    pub initial_nu: [f64; 6],
+    /// STRATO_DISTURBANCE_NONE or STRATO_DISTURBANCE_PAPER.
+    pub disturbance: i32,
+    /// Amplitude factor of the paper's disturbance (1 = the paper).
+    pub disturbance_scale: f64,
+    /// Frequency factor of the paper's disturbance (1 = the paper's 0.1 rad/s).
+    pub disturbance_frequency_scale: f64,
+    /// Longest RK4 substep [s] (1e-3).
+    pub max_step: f64,
+}
+
+impl strato_airship_config {
+    /// The paper's scenario: strato80, its initial state, the paper's disturbance.
+    pub fn paper_default() -> Self {
+        let x0 = InitialState::default().state();
+        Self {
+            params: ModelParams::strato80().into(),
+            initial_x1: x0.x1.into(),
+            initial_nu: x0.nu.into(),
+            disturbance: STRATO_DISTURBANCE_PAPER,
+            disturbance_scale: 1.0,
+            disturbance_frequency_scale: 1.0,
+            max_step: strato_core::ControllerConfig::default().max_step,
+        }
+    }
+
+    fn to_core(&self) -> Result<(Plant, PlantState, f64), Refusal> {
+        let disturbance = match self.disturbance {
+            STRATO_DISTURBANCE_NONE => Disturbance::None,
+            STRATO_DISTURBANCE_PAPER => {
+                Disturbance::Paper { scale: self.disturbance_scale, frequency_scale: self.disturbance_frequency_scale }
+            }
+            other => return Err(Refusal::new("disturbance", other as f64, "0 (none) or 1 (paper)")),
+        };
+        if !(self.max_step > 0.0 && self.max_step.is_finite()) {
+            return Err(Refusal::new("max_step", self.max_step, "max_step > 0 and finite"));
+        }
+        for (name, v) in [("initial_x1", &self.initial_x1), ("initial_nu", &self.initial_nu)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(Refusal::at(name, i, v[i], "a finite number"));
+            }
+        }
+        let state = PlantState { x1: Vector6::from(self.initial_x1), nu: Vector6::from(self.initial_nu) };
+        if state.x2().is_err() {
+            return Err(Refusal::at("initial_x1", 4, self.initial_x1[4], "|theta| away from 90 deg"));
+        }
+        let plant = Plant::new(self.params.into(), disturbance).map_err(Refusal::from)?;
+        Ok((plant, state, self.max_step))
+    }
+}
+
+/// A simulated airship. Create with `strato_airship_new`, release with `strato_airship_free`.
+#[allow(non_camel_case_types)]
+pub struct strato_airship {
+    plant: Plant,
+    initial: PlantState,
+    state: PlantState,
+    max_step: f64,
+    last_error: Option<StepError>,
+}
+
+/// Fills `out` with the paper's scenario plant (strato80, x0 = (-40, 460, -19960) m, level,
+/// 4.5 m/s forward, the paper's disturbance, max_step = 1e-3 s).
+///
+/// # Safety
+/// `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_config_default(out: *mut strato_airship_config) -> strato_status {
+    boundary! {
+        let out = try_out!(out);
+        // SAFETY: non-NULL, writable by contract.
+        unsafe { out.write(strato_airship_config::paper_default()) };
+        strato_status::Ok
+    }
+}
+
+/// Builds an airship from `config`. On `STRATO_STATUS_INVALID_CONFIG`, `*error` (if not NULL)
+/// names the field, value and allowed range; `*out` is written on success only.
+///
+/// # Safety
+/// `config` is NULL or valid; `out` and `error` are NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_new(
+    config: *const strato_airship_config,
+    out: *mut *mut strato_airship,
+    error: *mut strato_config_error,
+) -> strato_status {
+    boundary! {
+        let config = try_ref!(config);
+        let out = try_out!(out);
+        match config.to_core() {
+            Ok((plant, initial, max_step)) => {
+                let handle = Box::new(strato_airship { plant, initial, state: initial, max_step, last_error: None });
+                // SAFETY: out is non-NULL and writable by contract.
+                unsafe { out.write(Box::into_raw(handle)) };
+                strato_status::Ok
+            }
+            Err(refusal) => {
+                // SAFETY: error is NULL or writable by contract.
+                unsafe { report(error, refusal) };
+                strato_status::InvalidConfig
+            }
+        }
+    }
+}
+
+/// Releases an airship. NULL is accepted and does nothing.
+///
+/// # Safety
+/// `a` is NULL or a handle from `strato_airship_new` not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_free(a: *mut strato_airship) {
+    boundary! {
+        if !a.is_null() {
+            // SAFETY: created by Box::into_raw in strato_airship_new and not freed before.
+            drop(unsafe { Box::from_raw(a) });
+        }
+    }
+}
+
+/// Back to the initial state (the extra disturbance is kept).
+///
+/// # Safety
+/// `a` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_reset(a: *mut strato_airship) -> strato_status {
+    boundary! {
+        let a = try_mut!(a);
+        a.state = a.initial;
+        a.last_error = None;
+        strato_status::Ok
+    }
+}
+
+/// Advances the airship from time `t` by `h` seconds with the body-frame input `u` (6 doubles:
+/// forces [N], torques [N m], applied as given) held. On any status other than OK the state is
+/// unchanged.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `u` is NULL or 6 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_step(a: *mut strato_airship, t: f64, u: *const f64, h: f64) -> strato_status {
+    boundary! {
+        let a = try_mut!(a);
+        let u = try_vec6!(u);
+        match a.plant.advance(t, &a.state, &u, h, a.max_step) {
+            Ok(next) => {
+                a.state = next;
+                a.last_error = None;
+                strato_status::Ok
+            }
+            Err(e) => {
+                a.last_error = Some(e);
+                e.into()
+            }
+        }
+    }
+}
+
+/// Sets a further constant acceleration disturbance in x2 coordinates (6 doubles), added to
+/// D(t) from the next step on (zero at creation).
+///
+/// # Safety
+/// `a` is NULL or a live handle; `d` is NULL or 6 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_set_extra_disturbance(a: *mut strato_airship, d: *const f64) -> strato_status {
+    boundary! {
+        let a = try_mut!(a);
+        let d = try_vec6!(d);
+        if !d.iter().all(|x| x.is_finite()) {
+            return strato_status::NonFiniteInput;
+        }
+        a.plant.extra = d;
+        strato_status::Ok
+    }
+}
+
+/// Position and attitude x1 = (x, y, z, phi, theta, psi), 6 doubles: what a sensor measures.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_x1(a: *const strato_airship, out: *mut f64) -> strato_status {
+    boundary! {
+        let a = try_ref!(a);
+        let out = try_out!(out);
+        // SAFETY: checked non-NULL; 6 writable doubles by contract.
+        unsafe { write_vec6(out, &a.state.x1) };
+        strato_status::Ok
+    }
+}
+
+/// Body velocities nu = (u, v, w, p, q, r), 6 doubles.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_nu(a: *const strato_airship, out: *mut f64) -> strato_status {
+    boundary! {
+        let a = try_ref!(a);
+        let out = try_out!(out);
+        // SAFETY: checked non-NULL; 6 writable doubles by contract.
+        unsafe { write_vec6(out, &a.state.nu) };
+        strato_status::Ok
+    }
+}
+
+/// x2 = x1_dot = R nu, 6 doubles (`STRATO_STATUS_SINGULAR_ATTITUDE` at |theta| near 90 deg).
+///
+/// # Safety
+/// `a` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_x2(a: *const strato_airship, out: *mut f64) -> strato_status {
+    boundary! {
+        let a = try_ref!(a);
+        let out = try_out!(out);
+        match a.state.x2() {
+            Ok(x2) => {
+                // SAFETY: checked non-NULL; 6 writable doubles by contract.
+                unsafe { write_vec6(out, &x2) };
+                strato_status::Ok
+            }
+            Err(e) => e.into(),
+        }
+    }
+}
+
+/// Writes why the last refused step was refused, NUL-terminated and truncated to `len` bytes;
+/// "" when the last step succeeded. 256 bytes always suffice.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `buf` is NULL or `len` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_last_error(a: *const strato_airship, buf: *mut c_char, len: usize) -> strato_status {
+    boundary! {
+        let a = try_ref!(a);
+        let buf = try_out!(buf);
+        let mut text = FixedText::<256>::new();
+        if let Some(e) = a.last_error {
+            let _ = write!(text, "{e}");
+        }
+        // SAFETY: checked non-NULL; len writable bytes by contract.
+        unsafe { write_c_text(buf, len, text.as_str()) };
+        strato_status::Ok
+    }
+}

@@ -1,0 +1,208 @@
+//! The guard every exported function runs inside: a panic never unwinds into C (it becomes
+//! `STRATO_STATUS_PANIC`), NULL pointers are refused before anything is read, and results are
+//! written through out-pointers only once the call has succeeded.
+
+/// The value an exported function returns when its body panicked.
+pub(crate) trait OnPanic {
+    fn on_panic() -> Self;
+}
+
+impl OnPanic for crate::status::strato_status {
+    fn on_panic() -> Self {
+        crate::status::strato_status::Panic
+    }
+}
+
+impl OnPanic for () {
+    fn on_panic() -> Self {}
+}
+
+impl OnPanic for *const core::ffi::c_char {
+    fn on_panic() -> Self {
+        c"internal error (panic)".as_ptr()
+    }
+}
+
+/// Runs the body with unwinding caught. `return` inside the body returns from the guarded call.
+macro_rules! boundary {
+    ($($body:tt)*) => {
+        match ::std::panic::catch_unwind(::std::panic::AssertUnwindSafe(|| { $($body)* })) {
+            Ok(value) => value,
+            Err(_) => $crate::boundary::OnPanic::on_panic(),
+        }
+    };
+}
+
+/// `&T` from a `*const T`, or return `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_ref {
+    ($ptr:expr) => {
+        match unsafe { $ptr.as_ref() } {
+            Some(r) => r,
+            None => return $crate::status::strato_status::NullArgument,
+        }
+    };
+}
+
+/// `&mut T` from a `*mut T`, or return `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_mut {
+    ($ptr:expr) => {
+        match unsafe { $ptr.as_mut() } {
+            Some(r) => r,
+            None => return $crate::status::strato_status::NullArgument,
+        }
+    };
+}
+
+/// The six doubles behind a `const double *`, or return `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_vec6 {
+    ($ptr:expr) => {
+        match unsafe { $crate::boundary::read_vec6($ptr) } {
+            Some(v) => v,
+            None => return $crate::status::strato_status::NullArgument,
+        }
+    };
+}
+
+/// An out-pointer checked for NULL (written later, on success only), or return
+/// `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_out {
+    ($ptr:expr) => {{
+        let p = $ptr;
+        if p.is_null() {
+            return $crate::status::strato_status::NullArgument;
+        }
+        p
+    }};
+}
+
+pub(crate) use {boundary, try_mut, try_out, try_ref, try_vec6};
+
+/// Reads six doubles. `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `p` points to six readable, aligned doubles.
+#[inline]
+pub(crate) unsafe fn read_vec6(p: *const f64) -> Option<strato_core::Vector6> {
+    if p.is_null() {
+        return None;
+    }
+    // SAFETY: the caller guarantees six readable doubles behind p.
+    let a = unsafe { core::ptr::read(p as *const [f64; 6]) };
+    Some(strato_core::Vector6::from(a))
+}
+
+/// Writes six doubles.
+///
+/// # Safety
+/// `p` is non-NULL and points to six writable, aligned doubles.
+#[inline]
+pub(crate) unsafe fn write_vec6(p: *mut f64, v: &strato_core::Vector6) {
+    let a: [f64; 6] = (*v).into();
+    // SAFETY: the caller checked p for NULL and guarantees room for six doubles.
+    unsafe { core::ptr::write(p as *mut [f64; 6], a) };
+}
+
+/// Writes a NUL-terminated copy of `text`, truncated to fit `len` bytes (nothing if `len` is 0).
+///
+/// # Safety
+/// `buf` is non-NULL and points to `len` writable bytes.
+pub(crate) unsafe fn write_c_text(buf: *mut core::ffi::c_char, len: usize, text: &str) {
+    if len == 0 {
+        return;
+    }
+    let n = text.len().min(len - 1);
+    // SAFETY: n + 1 <= len bytes are writable behind buf; the source and buf cannot overlap.
+    unsafe {
+        core::ptr::copy_nonoverlapping(text.as_ptr(), buf as *mut u8, n);
+        *buf.add(n) = 0;
+    }
+}
+
+/// A fixed-capacity text buffer that formats without allocating (messages are built in the step
+/// path too). Output past the capacity is dropped.
+pub(crate) struct FixedText<const N: usize> {
+    bytes: [u8; N],
+    len: usize,
+}
+
+impl<const N: usize> FixedText<N> {
+    pub(crate) fn new() -> Self {
+        Self { bytes: [0; N], len: 0 }
+    }
+    pub(crate) fn as_str(&self) -> &str {
+        // Only whole UTF-8 characters are ever appended (see write_str).
+        core::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+}
+
+impl<const N: usize> core::fmt::Write for FixedText<N> {
+    fn write_str(&mut self, s: &str) -> core::fmt::Result {
+        for ch in s.chars() {
+            let mut tmp = [0u8; 4];
+            let enc = ch.encode_utf8(&mut tmp).as_bytes();
+            if self.len + enc.len() > N {
+                return Ok(());
+            }
+            self.bytes[self.len..self.len + enc.len()].copy_from_slice(enc);
+            self.len += enc.len();
+        }
+        Ok(())
+    }
+}
+
+/// Copies `text` into a fixed C char array, NUL-terminated and truncated to fit.
+pub(crate) fn fill_c_array<const N: usize>(dst: &mut [core::ffi::c_char; N], text: &str) {
+    *dst = [0; N];
+    for (d, b) in dst.iter_mut().zip(text.bytes().take(N.saturating_sub(1))) {
+        *d = b as core::ffi::c_char;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::status::strato_status;
+    use core::fmt::Write;
+
+    fn guarded_panic() -> strato_status {
+        boundary! {
+            let v: Vec<u8> = Vec::new();
+            // An out-of-bounds index stands for any bug in the body.
+            let _ = v[usize::MAX / 2];
+            strato_status::Ok
+        }
+    }
+
+    #[test]
+    fn a_panic_becomes_the_panic_status() {
+        // A panic must never unwind into C: the guard turns it into STRATO_STATUS_PANIC.
+        assert_eq!(guarded_panic(), strato_status::Panic);
+    }
+
+    #[test]
+    fn null_pointers_are_refused_before_use() {
+        fn first_of(p: *const f64) -> strato_status {
+            boundary! {
+                let v = try_vec6!(p);
+                if v[0] == 1.0 { strato_status::Ok } else { strato_status::InvalidStep }
+            }
+        }
+        assert_eq!(first_of(core::ptr::null()), strato_status::NullArgument);
+        let a = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        assert_eq!(first_of(a.as_ptr()), strato_status::Ok);
+    }
+
+    #[test]
+    fn text_is_truncated_and_terminated() {
+        // Truncation keeps the buffer NUL-terminated: C callers may print it directly.
+        let mut buf = [1 as core::ffi::c_char; 5];
+        unsafe { write_c_text(buf.as_mut_ptr(), buf.len(), "abcdefgh") };
+        assert_eq!(buf.map(|c| c as u8), *b"abcd\0");
+        let mut arr = [1 as core::ffi::c_char; 4];
+        fill_c_array(&mut arr, "k2");
+        assert_eq!(arr.map(|c| c as u8), *b"k2\0\0");
+        let mut t = FixedText::<6>::new();
+        write!(t, "{}-{}", 12, 3456).unwrap();
+        assert_eq!(t.as_str(), "12-345");
+    }
+}

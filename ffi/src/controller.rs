@@ -1,0 +1,352 @@
+//! `strato_controller`: an opaque handle on core's `TrackingController` running at a fixed
+//! sample time. `strato_controller_step` is the sampled-data step of scenario.md (initialize,
+//! law, advance over sample_time in substeps of at most max_step), bit for bit the native
+//! `sampled` simulation; it never allocates, and a refused step changes nothing.
+use crate::boundary::{boundary, try_mut, try_out, try_ref, try_vec6, write_c_text, write_vec6, FixedText};
+use crate::config_error::{report, strato_config_error, Refusal};
+use crate::controller_config::strato_controller_config;
+use crate::status::strato_status;
+use core::ffi::c_char;
+use core::fmt::Write;
+use strato_core::{ControlOutput, ReferencePoint, ReferenceSource, SampledReference, StepError, TrackingController, Vector6};
+
+/// A running controller. Create with `strato_controller_new`, release with
+/// `strato_controller_free`. Not thread-safe: use one handle from one thread at a time.
+#[allow(non_camel_case_types)]
+pub struct strato_controller {
+    inner: TrackingController,
+    sample_time: f64,
+    /// The output of the last accepted step (for the accessors).
+    last: Option<ControlOutput>,
+    /// Why the last refused call was refused (for strato_controller_last_error).
+    last_error: Option<StepError>,
+}
+
+impl strato_controller {
+    /// One sample at (t, y): exactly the native `sampled` loop's controller part.
+    fn step(&mut self, t: f64, y: &Vector6) -> Result<Vector6, StepError> {
+        let saved = (*self.inner.state(), self.inner.is_initialized());
+        let max_step = self.inner.config().max_step;
+        let result = (|| {
+            self.inner.initialize(y)?;
+            let out = self.inner.law(t, y)?;
+            self.inner.advance(&out, self.sample_time, max_step)?;
+            Ok(out)
+        })();
+        match result {
+            Ok(out) => {
+                self.last = Some(out);
+                self.last_error = None;
+                Ok(out.u)
+            }
+            Err(e) => {
+                // The saved state was accepted before, so restoring it cannot be refused.
+                let _ = self.inner.set_state(saved.0, saved.1);
+                self.last_error = Some(e);
+                Err(e)
+            }
+        }
+    }
+}
+
+/// Builds a controller from `config`, validated completely. On success `*out` owns the new
+/// handle. On `STRATO_STATUS_INVALID_CONFIG`, `*error` (if `error` is not NULL) says which field,
+/// which value and what is allowed; `*out` is left untouched on any failure.
+///
+/// # Safety
+/// `config` is NULL or a valid config; `out` is NULL or writable; `error` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_new(
+    config: *const strato_controller_config,
+    out: *mut *mut strato_controller,
+    error: *mut strato_config_error,
+) -> strato_status {
+    boundary! {
+        let config = try_ref!(config);
+        let out = try_out!(out);
+        let built = config.to_core().and_then(|(cfg, reference, sample_time)| {
+            TrackingController::with_reference(&cfg, reference)
+                .map(|inner| (inner, sample_time))
+                .map_err(Refusal::from)
+        });
+        match built {
+            Ok((inner, sample_time)) => {
+                let handle = Box::new(strato_controller { inner, sample_time, last: None, last_error: None });
+                // SAFETY: out is non-NULL and writable by contract.
+                unsafe { out.write(Box::into_raw(handle)) };
+                strato_status::Ok
+            }
+            Err(refusal) => {
+                // SAFETY: error is NULL or writable by contract.
+                unsafe { report(error, refusal) };
+                strato_status::InvalidConfig
+            }
+        }
+    }
+}
+
+/// Releases a controller. NULL is accepted and does nothing.
+///
+/// # Safety
+/// `c` is NULL or a handle from `strato_controller_new` not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_free(c: *mut strato_controller) {
+    boundary! {
+        if !c.is_null() {
+            // SAFETY: created by Box::into_raw in strato_controller_new and not freed before.
+            drop(unsafe { Box::from_raw(c) });
+        }
+    }
+}
+
+/// Back to the state of a fresh controller (x1_hat is taken from the next measurement). The
+/// external reference point, if any, is kept.
+///
+/// # Safety
+/// `c` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_reset(c: *mut strato_controller) -> strato_status {
+    boundary! {
+        let c = try_mut!(c);
+        c.inner.reset();
+        c.last = None;
+        c.last_error = None;
+        strato_status::Ok
+    }
+}
+
+/// One control sample: reads the measurement `y` (6 doubles: x, y, z [m], phi, theta, psi [rad])
+/// taken at time `t` [s], writes sat(u) (6 doubles: forces [N], torques [N m]) to `u_out`, and
+/// advances the controller state by `sample_time` with y and u held. Call it every
+/// `sample_time` seconds with t accumulated as t += sample_time. Allocation-free. On any
+/// status other than OK nothing changes and `u_out` is not written.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `y` is NULL or 6 readable doubles; `u_out` is NULL or 6
+/// writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_step(
+    c: *mut strato_controller,
+    t: f64,
+    y: *const f64,
+    u_out: *mut f64,
+) -> strato_status {
+    boundary! {
+        let c = try_mut!(c);
+        let y = try_vec6!(y);
+        let u_out = try_out!(u_out);
+        match c.step(t, &y) {
+            Ok(u) => {
+                // SAFETY: checked non-NULL; 6 writable doubles by contract.
+                unsafe { write_vec6(u_out, &u) };
+                strato_status::Ok
+            }
+            Err(e) => e.into(),
+        }
+    }
+}
+
+/// The tracking error e1 = y - x1_d(t) (yaw wrapped) that the law would use at (t, y), without
+/// changing anything: e.g. the final error after the last step.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `y` is NULL or 6 readable doubles; `e_out` is NULL or 6
+/// writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_tracking_error(
+    c: *const strato_controller,
+    t: f64,
+    y: *const f64,
+    e_out: *mut f64,
+) -> strato_status {
+    boundary! {
+        let c = try_ref!(c);
+        let y = try_vec6!(y);
+        let e_out = try_out!(e_out);
+        match c.inner.law(t, &y) {
+            Ok(out) => {
+                // SAFETY: checked non-NULL; 6 writable doubles by contract.
+                unsafe { write_vec6(e_out, &out.e1) };
+                strato_status::Ok
+            }
+            Err(e) => e.into(),
+        }
+    }
+}
+
+/// Sets the reference point (position x1_d, velocity and acceleration, 6 doubles each) that a
+/// controller built with STRATO_REFERENCE_EXTERNAL follows until the next call. It is zero until
+/// first set. `STRATO_STATUS_REFERENCE_NOT_EXTERNAL` for a helix controller.
+///
+/// # Safety
+/// `c` is NULL or a live handle; each array is NULL or 6 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_set_reference(
+    c: *mut strato_controller,
+    pos: *const f64,
+    vel: *const f64,
+    acc: *const f64,
+) -> strato_status {
+    boundary! {
+        let c = try_mut!(c);
+        let point = ReferencePoint { pos: try_vec6!(pos), vel: try_vec6!(vel), acc: try_vec6!(acc) };
+        if !matches!(c.inner.reference(), ReferenceSource::External(_)) {
+            return strato_status::ReferenceNotExternal;
+        }
+        match c.inner.set_reference(ReferenceSource::External(SampledReference { point })) {
+            Ok(()) => strato_status::Ok,
+            Err(e) => {
+                c.last_error = Some(e);
+                e.into()
+            }
+        }
+    }
+}
+
+/// Which vector of the controller an accessor reads.
+#[derive(Clone, Copy)]
+enum Quantity {
+    X1Hat,
+    X2Hat,
+    DHat,
+    E1,
+    S,
+    URaw,
+    U,
+}
+
+fn read(c: &strato_controller, q: Quantity) -> Result<Vector6, strato_status> {
+    let st = c.inner.state();
+    let last = || c.last.ok_or(strato_status::NoSample);
+    Ok(match q {
+        Quantity::X1Hat => st.x1_hat,
+        Quantity::X2Hat => st.x2_hat,
+        Quantity::DHat => st.d_hat,
+        Quantity::E1 => last()?.e1,
+        Quantity::S => last()?.s,
+        Quantity::URaw => last()?.u_raw,
+        Quantity::U => last()?.u,
+    })
+}
+
+/// The accessor body (run inside each accessor's guard): NULL checks, read, write on success.
+///
+/// # Safety
+/// As for the accessors.
+unsafe fn accessor(c: *const strato_controller, out: *mut f64, q: Quantity) -> strato_status {
+    let c = try_ref!(c);
+    let out = try_out!(out);
+    match read(c, q) {
+        Ok(v) => {
+            // SAFETY: checked non-NULL; 6 writable doubles by contract.
+            unsafe { write_vec6(out, &v) };
+            strato_status::Ok
+        }
+        Err(s) => s,
+    }
+}
+
+/// Observer estimate x1_hat (6 doubles) after the last step.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_x1_hat(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::X1Hat) } }
+}
+
+/// Observer estimate x2_hat of x1_dot (6 doubles) after the last step.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_x2_hat(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::X2Hat) } }
+}
+
+/// Observer estimate D_hat of the lumped disturbance (6 doubles) after the last step.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_d_hat(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::DHat) } }
+}
+
+/// Tracking error e1 = y - x1_d of the last step (6 doubles). `STRATO_STATUS_NO_SAMPLE` before
+/// the first step.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_e1(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::E1) } }
+}
+
+/// Sliding variable s of the last step (6 doubles). `STRATO_STATUS_NO_SAMPLE` before the first.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_s(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::S) } }
+}
+
+/// Unsaturated control u of the last step (6 doubles). `STRATO_STATUS_NO_SAMPLE` before the first.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_u_raw(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::URaw) } }
+}
+
+/// Saturated control sat(u) of the last step (6 doubles; what step wrote to u_out).
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_u(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! { unsafe { accessor(c, out, Quantity::U) } }
+}
+
+/// The longest sample time for which the sampled observer stays close to the continuous one
+/// (h l sample_time <= 0.1, scenario.md) [s]. Longer sample times work but bias the estimates.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_max_sample_time(c: *const strato_controller, out: *mut f64) -> strato_status {
+    boundary! {
+        let c = try_ref!(c);
+        let out = try_out!(out);
+        // SAFETY: checked non-NULL; writable by contract.
+        unsafe { out.write(c.inner.observer().max_sample_time()) };
+        strato_status::Ok
+    }
+}
+
+/// Writes why the last refused call on this handle was refused (e.g. "singular attitude: theta =
+/// 1.5707963267948966 rad is within 0.001 rad of +-90 deg ..."), NUL-terminated and truncated to
+/// `len` bytes; "" when the last step succeeded. 256 bytes always suffice.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `buf` is NULL or `len` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_last_error(
+    c: *const strato_controller,
+    buf: *mut c_char,
+    len: usize,
+) -> strato_status {
+    boundary! {
+        let c = try_ref!(c);
+        let buf = try_out!(buf);
+        let mut text = FixedText::<256>::new();
+        if let Some(e) = c.last_error {
+            let _ = write!(text, "{e}");
+        }
+        // SAFETY: checked non-NULL; len writable bytes by contract.
+        unsafe { write_c_text(buf, len, text.as_str()) };
+        strato_status::Ok
+    }
+}

@@ -1,0 +1,141 @@
+//! `strato_metrics_accumulator` and `strato_metrics`: core's performance metrics (scenario.md,
+//! "Metrics") so that a C loop reports exactly the numbers `strato simulate --json` prints.
+use crate::boundary::{boundary, try_mut, try_out, try_ref, try_vec6};
+use crate::status::strato_status;
+use strato_core::{Metrics, MetricsAccumulator};
+
+/// The metrics of one run (the keys of `strato simulate --json`).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct strato_metrics {
+    /// IAE of the position error [m s].
+    pub iae_pos: f64,
+    /// IAE of the attitude error [rad s].
+    pub iae_att: f64,
+    /// ITAE of the position error [m s^2].
+    pub itae_pos: f64,
+    /// ITAE of the attitude error [rad s^2].
+    pub itae_att: f64,
+    /// ISE of the applied force [N^2 s].
+    pub ise_force: f64,
+    /// ISE of the applied torque [N^2 m^2 s].
+    pub ise_torque: f64,
+    /// e1 at the end of the run.
+    pub final_error: [f64; 6],
+    /// Time after which |zeta_e| < 1 m for good [s]; NaN if it never settles (JSON null).
+    pub settle_1m: f64,
+    /// Time after which |zeta_e| < 0.1 m for good [s]; NaN if it never settles (JSON null).
+    pub settle_0p1m: f64,
+    /// Peak |sat(u)| per channel.
+    pub peak_u: [f64; 6],
+    /// Total variation of sat(u) per second, per channel.
+    pub tv_u: [f64; 6],
+}
+
+impl From<Metrics> for strato_metrics {
+    fn from(m: Metrics) -> Self {
+        Self {
+            iae_pos: m.iae_pos,
+            iae_att: m.iae_att,
+            itae_pos: m.itae_pos,
+            itae_att: m.itae_att,
+            ise_force: m.ise_force,
+            ise_torque: m.ise_torque,
+            final_error: m.final_error,
+            settle_1m: m.settle_1m.unwrap_or(f64::NAN),
+            settle_0p1m: m.settle_0p1m.unwrap_or(f64::NAN),
+            peak_u: m.peak_u,
+            tv_u: m.tv_u,
+        }
+    }
+}
+
+/// Accumulates metrics sample by sample in constant memory.
+#[allow(non_camel_case_types)]
+pub struct strato_metrics_accumulator {
+    inner: MetricsAccumulator,
+}
+
+/// A new accumulator for samples `dt` seconds apart (`STRATO_STATUS_INVALID_STEP` unless dt > 0
+/// and finite).
+///
+/// # Safety
+/// `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_metrics_new(dt: f64, out: *mut *mut strato_metrics_accumulator) -> strato_status {
+    boundary! {
+        let out = try_out!(out);
+        if !(dt > 0.0 && dt.is_finite()) {
+            return strato_status::InvalidStep;
+        }
+        let handle = Box::new(strato_metrics_accumulator { inner: MetricsAccumulator::new(dt) });
+        // SAFETY: non-NULL and writable by contract.
+        unsafe { out.write(Box::into_raw(handle)) };
+        strato_status::Ok
+    }
+}
+
+/// Releases an accumulator. NULL is accepted and does nothing.
+///
+/// # Safety
+/// `m` is NULL or a handle from `strato_metrics_new` not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn strato_metrics_free(m: *mut strato_metrics_accumulator) {
+    boundary! {
+        if !m.is_null() {
+            // SAFETY: created by Box::into_raw in strato_metrics_new and not freed before.
+            drop(unsafe { Box::from_raw(m) });
+        }
+    }
+}
+
+/// Adds the sample at time `t` with tracking error `e1` and applied input `u` (6 doubles each;
+/// take e1 from strato_controller_e1 and u from strato_controller_step).
+///
+/// # Safety
+/// `m` is NULL or a live handle; `e1` and `u` are NULL or 6 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_metrics_record(
+    m: *mut strato_metrics_accumulator,
+    t: f64,
+    e1: *const f64,
+    u: *const f64,
+) -> strato_status {
+    boundary! {
+        let m = try_mut!(m);
+        let e1 = try_vec6!(e1);
+        let u = try_vec6!(u);
+        if !(t.is_finite() && e1.iter().chain(u.iter()).all(|x| x.is_finite())) {
+            return strato_status::NonFiniteInput;
+        }
+        m.inner.record(t, &e1, &u);
+        strato_status::Ok
+    }
+}
+
+/// The metrics at the end time `t_end` with the final error `e_final` (6 doubles; the error at
+/// the state after the last step, from strato_controller_tracking_error). The accumulator is
+/// unchanged, so this can be called at any point of a run.
+///
+/// # Safety
+/// `m` is NULL or a live handle; `e_final` is NULL or 6 readable doubles; `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_metrics_finish(
+    m: *const strato_metrics_accumulator,
+    t_end: f64,
+    e_final: *const f64,
+    out: *mut strato_metrics,
+) -> strato_status {
+    boundary! {
+        let m = try_ref!(m);
+        let e = try_vec6!(e_final);
+        let out = try_out!(out);
+        if !(t_end.is_finite() && e.iter().all(|x| x.is_finite())) {
+            return strato_status::NonFiniteInput;
+        }
+        // SAFETY: checked non-NULL; writable by contract.
+        unsafe { out.write(m.inner.finish(t_end, &e).into()) };
+        strato_status::Ok
+    }
+}

@@ -1,0 +1,167 @@
+//! `strato_model_params`: the 21 physical parameters of the airship (model.md), named as in the
+//! scenario file and the FMU, and `strato_model_preset` to fill them from a named preset.
+use crate::boundary::{boundary, try_out, try_ref};
+use crate::status::strato_status;
+use core::ffi::{c_char, CStr};
+use strato_core::{ModelParams, Preset};
+
+/// Physical parameters of the airship, SI units (model.md, "Parameters").
+#[allow(non_camel_case_types, non_snake_case)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct strato_model_params {
+    /// Mass [kg].
+    pub m: f64,
+    /// Added mass along x [kg].
+    pub a11: f64,
+    /// Added mass along y [kg].
+    pub a22: f64,
+    /// Added mass along z [kg].
+    pub a33: f64,
+    /// Roll inertia incl. added inertia [kg m^2].
+    pub Jx: f64,
+    /// Pitch inertia [kg m^2].
+    pub Jy: f64,
+    /// Yaw inertia [kg m^2].
+    pub Jz: f64,
+    /// Product of inertia [kg m^2].
+    pub Jxz: f64,
+    /// Centre of gravity, x [m].
+    pub x_g: f64,
+    /// Centre of gravity, y [m].
+    pub y_g: f64,
+    /// Centre of gravity, z (positive below the centre of volume) [m].
+    pub z_g: f64,
+    /// Air density [kg/m^3].
+    pub rho: f64,
+    /// Gravity [m/s^2].
+    pub g: f64,
+    /// Envelope volume [m^3].
+    pub vol: f64,
+    /// Buoyancy [N].
+    pub buoyancy: f64,
+    /// Zero-lift drag coefficient.
+    pub CD0: f64,
+    /// Side-force slope [1/rad].
+    pub CYbeta: f64,
+    /// Lift slope [1/rad].
+    pub CLalpha: f64,
+    /// Roll damping [1/rad].
+    pub Clp: f64,
+    /// Pitch damping [1/rad].
+    pub Cmq: f64,
+    /// Yaw damping [1/rad].
+    pub Cnr: f64,
+}
+
+impl From<ModelParams> for strato_model_params {
+    fn from(p: ModelParams) -> Self {
+        Self {
+            m: p.m,
+            a11: p.a11,
+            a22: p.a22,
+            a33: p.a33,
+            Jx: p.jx,
+            Jy: p.jy,
+            Jz: p.jz,
+            Jxz: p.jxz,
+            x_g: p.x_g,
+            y_g: p.y_g,
+            z_g: p.z_g,
+            rho: p.rho,
+            g: p.g,
+            vol: p.vol,
+            buoyancy: p.buoyancy,
+            CD0: p.cd0,
+            CYbeta: p.cy_beta,
+            CLalpha: p.cl_alpha,
+            Clp: p.clp,
+            Cmq: p.cmq,
+            Cnr: p.cnr,
+        }
+    }
+}
+
+impl From<strato_model_params> for ModelParams {
+    fn from(p: strato_model_params) -> Self {
+        Self {
+            m: p.m,
+            a11: p.a11,
+            a22: p.a22,
+            a33: p.a33,
+            jx: p.Jx,
+            jy: p.Jy,
+            jz: p.Jz,
+            jxz: p.Jxz,
+            x_g: p.x_g,
+            y_g: p.y_g,
+            z_g: p.z_g,
+            rho: p.rho,
+            g: p.g,
+            vol: p.vol,
+            buoyancy: p.buoyancy,
+            cd0: p.CD0,
+            cy_beta: p.CYbeta,
+            cl_alpha: p.CLalpha,
+            clp: p.Clp,
+            cmq: p.Cmq,
+            cnr: p.Cnr,
+        }
+    }
+}
+
+/// Fills `out` with a named preset: "strato80" (the paper-scale 80 m airship, the default) or
+/// "haa230" (a large high-altitude airship). `STRATO_STATUS_UNKNOWN_NAME` for any other name.
+///
+/// # Safety
+/// `name` is NULL or a NUL-terminated string; `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_model_preset(name: *const c_char, out: *mut strato_model_params) -> strato_status {
+    boundary! {
+        try_ref!(name);
+        let out = try_out!(out);
+        // SAFETY: non-NULL and NUL-terminated by the caller's contract.
+        let name = unsafe { CStr::from_ptr(name) };
+        let Some(preset) = name.to_str().ok().and_then(Preset::from_name) else {
+            return strato_status::UnknownName;
+        };
+        // SAFETY: checked non-NULL above; writable by contract.
+        unsafe { out.write(preset.params().into()) };
+        strato_status::Ok
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conversion_round_trips_every_field() {
+        // Every parameter must survive C and back, or a C user would silently fly another ship.
+        let mut p = ModelParams::haa230();
+        for (k, (name, _)) in ModelParams::strato80().fields().iter().enumerate() {
+            *p.field_mut(name).unwrap() = 1.0 + k as f64;
+        }
+        let back: ModelParams = strato_model_params::from(p).into();
+        assert_eq!(back, p);
+        // The C struct has exactly 21 doubles, in the order of the FMU table.
+        assert_eq!(core::mem::size_of::<strato_model_params>(), 21 * 8);
+        let c = strato_model_params::from(p);
+        let as_array: [f64; 21] = unsafe { core::mem::transmute(c) };
+        let order: Vec<f64> = p.fields().iter().map(|f| f.1).collect();
+        assert_eq!(as_array.to_vec(), order);
+    }
+
+    #[test]
+    fn presets_by_name() {
+        let mut out = strato_model_params::from(ModelParams::strato80());
+        let before = out;
+        assert_eq!(unsafe { strato_model_preset(c"haa230".as_ptr(), &mut out) }, strato_status::Ok);
+        assert_eq!(ModelParams::from(out), ModelParams::haa230());
+        let mut untouched = before;
+        assert_eq!(unsafe { strato_model_preset(c"zeppelin".as_ptr(), &mut untouched) }, strato_status::UnknownName);
+        assert_eq!(untouched, before);
+        assert_eq!(unsafe { strato_model_preset(core::ptr::null(), &mut untouched) }, strato_status::NullArgument);
+        assert_eq!(unsafe { strato_model_preset(c"strato80".as_ptr(), core::ptr::null_mut()) }, strato_status::NullArgument);
+    }
+}

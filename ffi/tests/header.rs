@@ -1,0 +1,60 @@
+//! The committed `include/strato.h` must be exactly what the pinned cbindgen generates from the
+//! sources: a stale header would let C code compile against a different ABI.
+//! Regenerate after an API change: `STRATO_BLESS_HEADER=1 cargo test -p strato-ffi --test header`.
+use std::path::Path;
+
+fn generate() -> Vec<u8> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let config = cbindgen::Config::from_file(root.join("cbindgen.toml")).expect("cbindgen.toml");
+    // Parse the sources directly from lib.rs, which cbindgen follows into every `mod` (no
+    // `cargo metadata`, so neither network nor the build lock is needed).
+    let builder = cbindgen::Builder::new().with_config(config).with_src(root.join("src/lib.rs"));
+    let mut out = Vec::new();
+    builder.generate().expect("cbindgen failed").write(&mut out);
+    out
+}
+
+#[test]
+fn committed_header_is_current() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("include/strato.h");
+    let fresh = generate();
+    if std::env::var_os("STRATO_BLESS_HEADER").is_some() {
+        std::fs::write(&path, &fresh).unwrap();
+        return;
+    }
+    let committed = std::fs::read(&path).unwrap_or_default();
+    if committed != fresh {
+        let (a, b) = (String::from_utf8_lossy(&committed), String::from_utf8_lossy(&fresh));
+        let first = a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or(a.lines().count().min(b.lines().count()));
+        panic!(
+            "include/strato.h is stale (first difference at line {}):\n  committed: {:?}\n  generated: {:?}\n\
+             regenerate with STRATO_BLESS_HEADER=1 cargo test -p strato-ffi --test header",
+            first + 1,
+            a.lines().nth(first),
+            b.lines().nth(first)
+        );
+    }
+}
+
+#[test]
+fn header_declares_the_whole_api() {
+    // The header is the contract: each function the C tests rely on must be in it.
+    let h = String::from_utf8(generate()).unwrap();
+    for name in [
+        "strato_status strato_controller_step(",
+        "strato_status strato_controller_new(",
+        "void strato_controller_free(",
+        "strato_status strato_airship_step(",
+        "strato_status strato_metrics_finish(",
+        "const char *strato_status_message(int32_t status)",
+        "const char *strato_version(void)",
+        "STRATO_STATUS_OK = 0",
+        "STRATO_STATUS_PANIC = 100",
+        "typedef struct strato_controller strato_controller;",
+        "#define STRATO_VERSION_MAJOR",
+        "double r1[6];",
+        "char field[48];",
+    ] {
+        assert!(h.contains(name), "header lacks {name:?}");
+    }
+}

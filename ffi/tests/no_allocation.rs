@@ -1,0 +1,86 @@
+//! `strato_controller_step`, the accessors and the airship and metrics steps must not touch the
+//! heap: flight software calls them at a fixed rate, often where allocation is forbidden. A
+//! counting global allocator sees every allocation this thread makes.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ptr::null_mut;
+use strato::*;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(|n| n.get())
+}
+
+#[test]
+fn the_loop_never_allocates() {
+    unsafe {
+        let mut cfg = std::mem::zeroed();
+        strato_controller_config_default(&mut cfg);
+        let mut c = null_mut();
+        assert_eq!(strato_controller_new(&cfg, &mut c, null_mut()), strato_status::Ok);
+        let mut acfg = std::mem::zeroed();
+        strato_airship_config_default(&mut acfg);
+        let mut a = null_mut();
+        assert_eq!(strato_airship_new(&acfg, &mut a, null_mut()), strato_status::Ok);
+        let mut m = null_mut();
+        assert_eq!(strato_metrics_new(1e-3, &mut m), strato_status::Ok);
+        let (mut y, mut u, mut e) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+        let mut buf = [0 as core::ffi::c_char; 256];
+        let mut t = 0.0;
+
+        let before = allocations();
+        for k in 0..2000 {
+            strato_airship_x1(a, y.as_mut_ptr());
+            assert_eq!(strato_controller_step(c, t, y.as_ptr(), u.as_mut_ptr()), strato_status::Ok);
+            strato_controller_e1(c, e.as_mut_ptr());
+            strato_controller_x2_hat(c, e.as_mut_ptr());
+            strato_controller_d_hat(c, e.as_mut_ptr());
+            strato_controller_s(c, e.as_mut_ptr());
+            strato_controller_u_raw(c, e.as_mut_ptr());
+            strato_controller_e1(c, e.as_mut_ptr());
+            strato_metrics_record(m, t, e.as_ptr(), u.as_ptr());
+            strato_airship_step(a, t, u.as_ptr(), 1e-3);
+            if k % 500 == 0 {
+                // Refused steps and their messages are on the fixed-rate path too.
+                let mut bad = y;
+                bad[4] = std::f64::consts::FRAC_PI_2;
+                assert_eq!(strato_controller_step(c, t, bad.as_ptr(), u.as_mut_ptr()), strato_status::SingularAttitude);
+                strato_controller_last_error(c, buf.as_mut_ptr(), buf.len());
+            }
+            t += 1e-3;
+        }
+        let during = allocations() - before;
+        strato_metrics_free(m);
+        strato_airship_free(a);
+        strato_controller_free(c);
+        assert_eq!(during, 0, "the step path allocated {during} times");
+        // The counter itself works: creating a handle does allocate.
+        let before = allocations();
+        let mut c2 = null_mut();
+        strato_controller_new(&cfg, &mut c2, null_mut());
+        assert!(allocations() > before);
+        strato_controller_free(c2);
+    }
+}
