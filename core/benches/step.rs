@@ -1,1 +1,68 @@
-fn main(){}
+//! Benchmarks of the hot paths: one controller step (observer RK4 + law), one plant RK4 step and
+//! a whole 200 s paper run. Each group also times a baseline in the same process (12 libm `pow`
+//! calls, the law's irreducible transcendental cost) so the figures can be read as ratios that do
+//! not depend on the machine's clock.
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use strato_core::*;
+
+fn baseline_pow(c: &mut Criterion) -> f64 {
+    let mut g = c.benchmark_group("baseline");
+    g.bench_function("12 libm pow", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for i in 0..12 {
+                acc += libm::pow(black_box(0.3 + i as f64), black_box(1.0885));
+            }
+            acc
+        })
+    });
+    g.finish();
+    0.0
+}
+
+fn controller_step(c: &mut Criterion) {
+    baseline_pow(c);
+    let mut g = c.benchmark_group("controller");
+    for law in [Law::Bnftsmc, Law::Bsmc] {
+        let cfg = ControllerConfig { law, ..ControllerConfig::default() };
+        let mut ctrl = TrackingController::new(&cfg).unwrap();
+        let mut y = Vector6::new(-40.0, 460.0, -19960.0, 0.01, -0.02, 0.03);
+        let mut t = 0.0;
+        g.bench_function(format!("{} step", law.name()), |b| {
+            b.iter(|| {
+                t += 1e-3;
+                y[0] += 1e-4;
+                black_box(ctrl.step(t, black_box(&y), 1e-3).unwrap())
+            })
+        });
+    }
+    g.finish();
+}
+
+fn plant_step(c: &mut Criterion) {
+    let plant = Plant::new(ModelParams::strato80(), Disturbance::default()).unwrap();
+    let x = InitialState::default().state();
+    let u = Vector6::new(100.0, -50.0, 20.0, 1e3, -2e3, 5e2);
+    let mut g = c.benchmark_group("plant");
+    g.bench_function("rk4 step", |b| b.iter(|| black_box(plant.step(black_box(1.0), black_box(&x), &u, 1e-3).unwrap())));
+    g.finish();
+}
+
+fn paper_run(c: &mut Criterion) {
+    let mut g = c.benchmark_group("paper");
+    g.sample_size(10);
+    for m in [Measurement::Continuous, Measurement::Sampled] {
+        let sc = Scenario { measurement: m, ..Scenario::default() };
+        g.bench_function(format!("200 s bnftsmc {}", m.name()), |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(&sc).unwrap();
+                black_box(sim.run(|_| {}).unwrap())
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, controller_step, plant_step, paper_run);
+criterion_main!(benches);

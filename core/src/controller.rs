@@ -270,6 +270,8 @@ pub struct ControlOutput {
     pub reference: ReferencePoint,
     /// F(y, x2_hat) (reused as the first RK4 stage of the observer).
     drift: Vector6,
+    /// Kinematics of y (reused by the observer step).
+    kin: Option<Kinematics>,
 }
 
 /// The sampled-data tracking controller (scenario.md).
@@ -439,6 +441,7 @@ impl TrackingController {
             s: out.s,
             reference,
             drift,
+            kin: Some(kin),
         })
     }
 
@@ -486,7 +489,10 @@ impl TrackingController {
         }
         let y = &out.y;
         self.initialize(y)?;
-        let kin = Kinematics::of_x1(y)?;
+        let kin = match out.kin {
+            Some(k) => k,
+            None => Kinematics::of_x1(y)?,
+        };
         let b_usat = self.model.input_gain(&kin, &out.u);
         let b_du = match self.config.law {
             Law::Bnftsmc => self.model.input_gain(&kin, &(out.u - out.u_raw)),

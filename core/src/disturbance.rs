@@ -1,7 +1,7 @@
 //! The lumped disturbance D(t) in x2 coordinates (scenario.md; paper eq. 60): the paper's, none,
 //! or a user-given set of constants and sinusoids. The plant injects it as nu_dot += R^-1 D(t).
 use crate::Vector6;
-use libm::{cos, sin};
+use libm::{sin, sincos};
 use serde::{Deserialize, Serialize};
 
 /// One channel of a user disturbance: offset + amplitude sin(omega t + phase).
@@ -57,7 +57,7 @@ impl Disturbance {
             Disturbance::None => Vector6::zeros(),
             Disturbance::Paper { scale, frequency_scale } => {
                 let a = 0.1 * frequency_scale * t;
-                let (s, c) = (sin(a), cos(a));
+                let (s, c) = sincos(a);
                 Vector6::new(
                     0.1 + 0.05 * s,
                     0.1 + 0.05 * s,

@@ -2,7 +2,7 @@
 //! its inverse blockdiag(R1^T, R2^-1), and the time-derivative term R_dot nu.
 use crate::error::StepError;
 use crate::{Matrix3, Vector3, Vector6};
-use libm::{cos, sin};
+use libm::sincos;
 
 /// R2 is refused when |cos theta| is below this (theta within about 1 mrad of +-90 deg).
 pub const SINGULAR_MARGIN: f64 = 1e-3;
@@ -26,9 +26,9 @@ impl Kinematics {
     /// Kinematics at attitude gamma = (phi, theta, psi). Errors at a singular attitude.
     pub fn new(gamma: &Vector3) -> Result<Self, StepError> {
         let (phi, theta, psi) = (gamma[0], gamma[1], gamma[2]);
-        let (sphi, cphi) = (sin(phi), cos(phi));
-        let (sth, cth) = (sin(theta), cos(theta));
-        let (spsi, cpsi) = (sin(psi), cos(psi));
+        let (sphi, cphi) = sincos(phi);
+        let (sth, cth) = sincos(theta);
+        let (spsi, cpsi) = sincos(psi);
         if !(cth.abs() >= SINGULAR_MARGIN) {
             return Err(StepError::SingularAttitude { theta });
         }

@@ -17,6 +17,9 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+// Only scenario deserialisation (owned keys) uses the heap; no step does.
+extern crate alloc;
+
 pub mod auxiliary;
 pub mod bnftsmc;
 pub mod bsmc;

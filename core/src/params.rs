@@ -52,9 +52,10 @@ impl Preset {
     }
 }
 
-/// Physical parameters (SI units). Every one can be replaced by the user.
+/// Physical parameters (SI units). Every one can be replaced by the user; in a scenario file a
+/// missing key keeps its `strato80` value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct ModelParams {
     /// Mass [kg].
     pub m: f64,

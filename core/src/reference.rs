@@ -1,7 +1,7 @@
 //! Desired trajectories x1_d(t) with analytic first and second derivatives: the paper's helix
 //! (scenario.md; paper eqs. 61-62) and a reference sampled by the caller.
 use crate::Vector6;
-use libm::{atan2, cos, sin};
+use libm::{atan2, sincos};
 use serde::{Deserialize, Serialize};
 
 /// x1_d, x1_d_dot and x1_d_ddot at one instant.
@@ -52,7 +52,7 @@ impl Default for Helix {
 impl Reference for Helix {
     fn at(&self, t: f64) -> ReferencePoint {
         let (r, w) = (self.radius, self.omega);
-        let (s, c) = (sin(w * t), cos(w * t));
+        let (s, c) = sincos(w * t);
         // x_d_dot = R w cos(wt), y_d_dot = -R w sin(wt): the heading is atan2(-sin, cos) = -wt
         // plus the fixed offset of the direction of travel at t = 0, taken with atan2 once so the
         // heading is continuous for all t (for the paper's helix psi_d = -0.01 t exactly).

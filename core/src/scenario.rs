@@ -69,17 +69,57 @@ impl InitialState {
     }
 }
 
-/// Relative deviation of each plant parameter from the nominal model: plant = model (1 + mismatch).
-/// The same keys as the model table; all zero by default (plant = nominal).
-pub type Mismatch = ModelParams;
+/// Relative deviation of each plant parameter from the nominal model:
+/// plant = model (1 + mismatch), with the model table's keys; every key missing from a scenario
+/// file is 0 (plant = nominal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mismatch(pub ModelParams);
 
-/// The zero mismatch.
-pub fn no_mismatch() -> Mismatch {
-    let mut m = ModelParams::strato80();
-    for (name, _) in ModelParams::strato80().fields() {
-        *m.field_mut(name).expect("own field") = 0.0;
+impl Default for Mismatch {
+    fn default() -> Self {
+        let mut m = ModelParams::strato80();
+        for (name, _) in ModelParams::strato80().fields() {
+            if let Some(v) = m.field_mut(name) {
+                *v = 0.0;
+            }
+        }
+        Mismatch(m)
     }
-    m
+}
+
+impl Serialize for Mismatch {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let fields = self.0.fields();
+        let mut map = s.serialize_map(Some(fields.len()))?;
+        for (k, v) in fields {
+            map.serialize_entry(k, &v)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Mismatch {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Mismatch;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("a table of relative mismatches keyed by model parameter")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Mismatch, A::Error> {
+                let mut m = Mismatch::default();
+                while let Some(key) = map.next_key::<alloc::string::String>()? {
+                    let slot = m.0.field_mut(&key).ok_or_else(|| {
+                        serde::de::Error::unknown_field(&key, &["m", "a11", "Jx", "... (the [model] keys)"])
+                    })?;
+                    *slot = map.next_value()?;
+                }
+                Ok(m)
+            }
+        }
+        d.deserialize_map(Visitor)
+    }
 }
 
 /// A complete closed-loop scenario.
@@ -97,7 +137,6 @@ pub struct Scenario {
     /// The airship model: the controller's nominal model, and the plant's before mismatch.
     pub model: ModelParams,
     /// Relative plant mismatch per parameter.
-    #[serde(default = "no_mismatch")]
     pub mismatch: Mismatch,
     /// The desired trajectory.
     pub reference: Helix,
@@ -117,7 +156,7 @@ impl Default for Scenario {
             measurement: Measurement::Continuous,
             initial: InitialState::default(),
             model: ModelParams::strato80(),
-            mismatch: no_mismatch(),
+            mismatch: Mismatch::default(),
             reference: Helix::default(),
             disturbance: Disturbance::default(),
             noise: MeasurementNoise::default(),
@@ -130,7 +169,7 @@ impl Scenario {
     /// The plant parameters: model (1 + mismatch).
     pub fn plant_params(&self) -> ModelParams {
         let mut p = self.model;
-        for (name, rel) in self.mismatch.fields() {
+        for (name, rel) in self.mismatch.0.fields() {
             if let Some(v) = p.field_mut(name) {
                 *v *= 1.0 + rel;
             }
@@ -172,7 +211,7 @@ impl Scenario {
         if libm::cos(init.x1[4]).abs() < crate::kinematics::SINGULAR_MARGIN {
             return Err(ConfigError::at("attitude", 1, init.x1[4], "|theta| away from 90 deg").in_section("initial"));
         }
-        for (name, v) in self.mismatch.fields() {
+        for (name, v) in self.mismatch.0.fields() {
             if !(v > -1.0 && v.is_finite()) {
                 return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)").in_section("mismatch"));
             }

@@ -1,0 +1,41 @@
+//! The control step allocates nothing: a counting global allocator sees zero heap allocations
+//! over 10 000 controller steps (and over plant steps and simulation steps).
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use strato_core::*;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn ten_thousand_steps_allocate_nothing() {
+    let mut ctrl = TrackingController::new(&ControllerConfig::default()).unwrap();
+    let plant = Plant::new(ModelParams::strato80(), Disturbance::default()).unwrap();
+    let mut sim = Simulation::new(&Scenario { measurement: Measurement::Continuous, ..Scenario::default() }).unwrap();
+    let mut sampled = Simulation::new(&Scenario { measurement: Measurement::Sampled, ..Scenario::default() }).unwrap();
+    let mut x = InitialState::default().state();
+    let mut t = 0.0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..10_000 {
+        let out = ctrl.step(t, &x.x1, 1e-3).unwrap();
+        x = plant.step(t, &x, &out.u, 1e-3).unwrap();
+        sim.step().unwrap();
+        sampled.step().unwrap();
+        t += 1e-3;
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "heap allocations in the step path");
+}
