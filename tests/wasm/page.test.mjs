@@ -1,0 +1,173 @@
+// Playwright test of the demo page in Debian's Chromium (playwright-core, fresh profile), served
+// over http by python's http.server on a free port: the page loads without console errors, a 60 s
+// paper run completes, the metrics it shows equal `strato simulate --duration 60 --json` for both
+// laws and both measurement modes, the disturbance control changes them, the plots and the 3-D
+// view get data, bad input is shown as core's message, and a screenshot is saved.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import os from 'node:os';
+import net from 'node:net';
+import path from 'node:path';
+import { spawn } from 'node:child_process';
+import { chromium } from 'playwright-core';
+
+const root = process.env.STRATO_ROOT ?? path.resolve(import.meta.dirname, '../..');
+const out = process.env.STRATO_WASM_TEST_OUT ?? path.join(root, 'target/wasm-test');
+const cli = (law, m) => JSON.parse(fs.readFileSync(path.join(out, `cli-${law}-${m}.json`), 'utf8'));
+const LAWS = ['bnftsmc', 'bsmc'];
+const SHOWN = ['iae_pos', 'iae_att', 'itae_pos', 'itae_att', 'ise_force', 'ise_torque', 'settle_1m', 'settle_0p1m'];
+
+let server, context, page;
+const problems = []; // console errors and uncaught page errors, over the whole session
+
+async function freePort() {
+  return new Promise((resolve, reject) => {
+    const s = net.createServer();
+    s.once('error', reject);
+    s.listen(0, '127.0.0.1', () => {
+      const { port } = s.address();
+      s.close(() => resolve(port));
+    });
+  });
+}
+
+async function waitForServer(port) {
+  for (let i = 0; i < 100; i++) {
+    const ok = await new Promise((resolve) => {
+      const c = net.connect(port, '127.0.0.1', () => (c.end(), resolve(true)));
+      c.on('error', () => resolve(false));
+    });
+    if (ok) return;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`http.server on ${port} did not start`);
+}
+
+/** The metrics the page shows for a law: the table's text, parsed. */
+async function shownMetrics(law) {
+  const m = {};
+  for (const key of SHOWN) {
+    const text = (await page.textContent(`#m-${law}-${key}`)).trim();
+    m[key] = text === '—' ? null : Number(text);
+  }
+  return m;
+}
+
+function assertClose(actual, expected, what) {
+  for (const key of SHOWN) {
+    const [a, e] = [actual[key], expected[key]];
+    if (e === null) {
+      assert.equal(a, null, `${what} ${key}`);
+      continue;
+    }
+    assert.ok(Number.isFinite(a), `${what} ${key}: page shows ${a}`);
+    assert.ok(Math.abs(a - e) <= 1e-9 * Math.abs(e), `${what} ${key}: page ${a} vs CLI ${e}`);
+  }
+}
+
+before(async () => {
+  const port = await freePort();
+  server = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1'], {
+    cwd: path.join(root, 'wasm/www'),
+    stdio: 'ignore',
+  });
+  await waitForServer(port);
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'strato-chromium-'));
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    headless: true,
+    viewport: { width: 1300, height: 1000 },
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync'],
+  });
+  page = context.pages()[0] ?? (await context.newPage());
+  page.on('console', (msg) => msg.type() === 'error' && problems.push(`console: ${msg.text()}`));
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
+  await page.goto(`http://127.0.0.1:${port}/index.html`);
+  await page.waitForFunction(() => window.strato?.ready === true, null, { timeout: 60_000 });
+});
+
+after(async () => {
+  await context?.close();
+  server?.kill();
+});
+
+test('the page loads with no console errors', async () => {
+  assert.deepEqual(problems, []);
+  assert.equal(await page.evaluate(() => typeof window.strato.runToEnd), 'function');
+});
+
+for (const m of ['continuous', 'sampled']) {
+  test(`60 s paper run (${m}): the page shows the CLI's metrics for both laws`, async () => {
+    const t0 = Date.now();
+    const returned = await page.evaluate((measurement) => window.strato.runToEnd({ duration: 60, measurement }), m);
+    console.log(`${m}: both laws, 60 s simulated in ${((Date.now() - t0) / 1000).toFixed(2)} s wall`);
+    assert.match(await page.textContent('#status'), /t = 60\.00 \/ 60 s · finished/);
+    for (const law of LAWS) {
+      assert.deepEqual(returned[law], cli(law, m), `${law}: the wasm metrics are the native ones bit for bit`);
+      assertClose(await shownMetrics(law), cli(law, m), `${law} ${m}`);
+    }
+    // The two laws give different metrics: the law matters (paper Table 2).
+    assert.notEqual((await shownMetrics('bnftsmc')).iae_pos, (await shownMetrics('bsmc')).iae_pos);
+  });
+}
+
+test('the plots and the 3-D trajectory have the data of the run', async () => {
+  const points = await page.evaluate(() => window.strato.plotPoints());
+  assert.equal(Object.keys(points).length, 8);
+  // 60 s at 1 kHz, one plotted sample per 0.05 s.
+  for (const [id, n] of Object.entries(points)) assert.equal(n, 1200, `panel ${id}`);
+  assert.equal(await page.evaluate(() => window.strato.webgl()), true, 'WebGL (software) is available');
+  assert.deepEqual(await page.evaluate(() => window.strato.trajectoryPoints()), { bnftsmc: 1200, bsmc: 1200 });
+  // The plots are drawn: each panel has a canvas with something on it.
+  const inked = await page.evaluate(() =>
+    [...document.querySelectorAll('#plots canvas')].map((c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 3; i < d.length; i += 4) if (d[i] > 0) n++;
+      return n;
+    }));
+  assert.equal(inked.length, 8);
+  for (const n of inked) assert.ok(n > 1000, `a panel has only ${n} painted pixels`);
+  // "Plots show" switches the plotted law without changing the run.
+  const before = await page.evaluate(() => window.strato.plotLast());
+  await page.selectOption('#law', 'bsmc');
+  const afterSwitch = await page.evaluate(() => window.strato.plotLast());
+  assert.notEqual(afterSwitch['forces'], before['forces']);
+  await page.selectOption('#law', 'bnftsmc');
+  fs.mkdirSync(out, { recursive: true });
+  await page.screenshot({ path: path.join(out, 'demo.png'), fullPage: true });
+  assert.ok(fs.statSync(path.join(out, 'demo.png')).size > 20_000);
+});
+
+test('changing the disturbance scale in the controls changes the metrics', async () => {
+  const base = { bnftsmc: cli('bnftsmc', 'continuous'), bsmc: cli('bsmc', 'continuous') };
+  await page.fill('#dist-scale', '3');
+  await page.dispatchEvent('#dist-scale', 'change');
+  const m = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
+  for (const law of LAWS) {
+    assert.equal((await page.evaluate((l) => window.strato.scenario(l).disturbance.scale, law)), 3);
+    assert.notEqual(m[law].iae_pos, base[law].iae_pos, law);
+    assert.notEqual((await shownMetrics(law)).iae_pos, base[law].iae_pos, `${law}: the table follows`);
+  }
+  await page.fill('#dist-scale', '1');
+  await page.dispatchEvent('#dist-scale', 'change');
+});
+
+test('a refused value is shown with core\'s message and the run goes on', async () => {
+  await page.fill('#k2', '2.5');
+  await page.dispatchEvent('#k2', 'change');
+  const msg = await page.textContent('#error');
+  assert.match(msg, /k2 = 2\.5: allowed 1 < k2 < 2/);
+  await page.fill('#k2', '1.0885');
+  await page.dispatchEvent('#k2', 'change');
+  assert.equal((await page.textContent('#error')).trim(), '');
+  const m = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
+  assert.deepEqual(m.bnftsmc, cli('bnftsmc', 'continuous'), 'back to the paper run');
+});
+
+test('no console errors over the whole session', () => {
+  assert.deepEqual(problems, []);
+});

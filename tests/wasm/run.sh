@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Tests of the wasm package and the demo page (issue 5), from a fresh machine:
+#  - installs Chromium (apt) and playwright-core (npm ci, tests/wasm/package-lock.json),
+#  - builds the package and the page (wasm/build.sh) and the CLI (release),
+#  - writes the CLI's 60 s metrics for both laws and both measurement modes as the reference,
+#  - runs the node test of the package and the Playwright test of the page (node:test).
+# Outputs (reference JSON, screenshot) go to target/wasm-test/.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+cd "$root"
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+tests/setup/apt.sh chromium
+if [ ! -f tests/wasm/node_modules/.package-lock.json ] || [ tests/wasm/package-lock.json -nt tests/wasm/node_modules/.package-lock.json ]; then
+  (cd tests/wasm && npm ci --no-audit --no-fund --loglevel=error)
+fi
+./wasm/build.sh
+cargo build --release -p strato-cli
+
+out="${CARGO_TARGET_DIR:-$root/target}/wasm-test"
+mkdir -p "$out"
+for law in bnftsmc bsmc; do
+  for m in continuous sampled; do
+    # stderr carries the CLI's sampled-mode bias warning, not part of the JSON.
+    target/release/strato simulate --duration 60 --json --law "$law" --measurement "$m" \
+      >"$out/cli-$law-$m.json" 2>"$out/cli-$law-$m.stderr"
+  done
+done
+
+export STRATO_ROOT="$root" STRATO_WASM_TEST_OUT="$out"
+node --test --test-reporter=spec tests/wasm/package.test.mjs tests/wasm/page.test.mjs

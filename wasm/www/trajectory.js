@@ -1,0 +1,109 @@
+// The 3-D view (three.js): the reference helix evaluated by core, and the flown trajectory of each
+// law. NED coordinates (x north, y east, z down) are shown with "up" as up: (x, y, z) -> (x, -z, y).
+import * as THREE from 'three';
+import { OrbitControls } from './vendor/three/OrbitControls.js';
+
+const COLORS = { bnftsmc: 0x1f6feb, bsmc: 0xe07b00 };
+
+/** True when a WebGL context can be had (headless runs without a GPU may have none). */
+function webglAvailable() {
+  try {
+    const c = document.createElement('canvas');
+    return !!(c.getContext('webgl2') || c.getContext('webgl'));
+  } catch {
+    return false;
+  }
+}
+
+export class TrajectoryView {
+  constructor(container) {
+    this.container = container;
+    this.lines = {};
+    this.drawn = {};
+    this.enabled = webglAvailable();
+    if (!this.enabled) {
+      container.textContent = 'WebGL is not available in this browser: the 3-D view is off (plots and metrics still run).';
+      return;
+    }
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    this.renderer.setSize(container.clientWidth || 900, container.clientHeight || 380);
+    this.renderer.setClearColor(0xf6f7fb);
+    container.appendChild(this.renderer.domElement);
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(45, (container.clientWidth || 900) / (container.clientHeight || 380), 1, 1e5);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.scene.add(new THREE.AmbientLight(0xffffff, 1));
+    window.addEventListener('resize', () => {
+      const w = container.clientWidth || 900, h = container.clientHeight || 380;
+      this.renderer.setSize(w, h);
+      this.camera.aspect = w / h;
+      this.camera.updateProjectionMatrix();
+    });
+  }
+
+  /** Starts a new run: reference path (Float64Array x,y,z,...), capacity points per law. */
+  reset(referencePath, start, capacity, laws) {
+    if (!this.enabled) return;
+    this.scene.clear();
+    this.scene.add(new THREE.AmbientLight(0xffffff, 1));
+    const pts = [];
+    for (let i = 0; i < referencePath.length; i += 3) pts.push([referencePath[i], referencePath[i + 1], referencePath[i + 2]]);
+    pts.push(start);
+    // Centre on the reference so that kilometres of altitude do not lose float precision.
+    const lo = [0, 1, 2].map((k) => Math.min(...pts.map((p) => p[k])));
+    const hi = [0, 1, 2].map((k) => Math.max(...pts.map((p) => p[k])));
+    this.centre = lo.map((l, k) => (l + hi[k]) / 2);
+    const refGeom = new THREE.BufferGeometry().setFromPoints(pts.slice(0, -1).map((p) => this.toScene(p)));
+    const ref = new THREE.Line(refGeom, new THREE.LineDashedMaterial({ color: 0x888888, dashSize: 8, gapSize: 6 }));
+    ref.computeLineDistances();
+    this.scene.add(ref);
+    this.markers = {};
+    for (const law of laws) {
+      const geom = new THREE.BufferGeometry();
+      geom.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * capacity), 3));
+      geom.setDrawRange(0, 0);
+      this.lines[law] = geom;
+      this.drawn[law] = 0;
+      this.scene.add(new THREE.Line(geom, new THREE.LineBasicMaterial({ color: COLORS[law] })));
+      const marker = new THREE.Mesh(new THREE.SphereGeometry(4, 12, 8), new THREE.MeshBasicMaterial({ color: COLORS[law] }));
+      this.markers[law] = marker;
+      this.scene.add(marker);
+    }
+    const span = Math.max(...hi.map((h, k) => h - lo[k]), 50);
+    this.camera.position.set(span * 0.9, span * 0.7, span * 1.1);
+    this.controls.target.set(0, 0, 0);
+    this.controls.update();
+  }
+
+  toScene(p) {
+    const c = this.centre;
+    return new THREE.Vector3(p[0] - c[0], -(p[2] - c[2]), p[1] - c[1]);
+  }
+
+  /** Appends the new points of a law's Trace (columns x, y, z). */
+  update(law, trace) {
+    if (!this.enabled || !this.lines[law]) return;
+    const geom = this.lines[law];
+    const pos = geom.attributes.position;
+    const [x, y, z] = [trace.view('x'), trace.view('y'), trace.view('z')];
+    const c = this.centre;
+    const n = Math.min(x.length, pos.count);
+    for (let i = this.drawn[law]; i < n; i++) pos.setXYZ(i, x[i] - c[0], -(z[i] - c[2]), y[i] - c[1]);
+    if (n > this.drawn[law]) {
+      pos.needsUpdate = true;
+      geom.setDrawRange(0, n);
+      this.markers[law].position.set(x[n - 1] - c[0], -(z[n - 1] - c[2]), y[n - 1] - c[1]);
+      this.drawn[law] = n;
+    }
+  }
+
+  render() {
+    if (this.enabled) this.renderer.render(this.scene, this.camera);
+  }
+
+  /** Points drawn per law (the test checks the trajectories grew). */
+  pointCounts() {
+    return { ...this.drawn };
+  }
+}
