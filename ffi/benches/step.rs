@@ -1,1 +1,74 @@
-fn main() {}
+//! `strato_controller_step` through the C ABI next to `TrackingController::step` in the same
+//! process, on the same measurements: the boundary's cost is the difference (goal: within 10 %).
+//! Both replay the measurements of the first 2 s of the paper's sampled run and restart the
+//! controller every 2000 steps, so both do exactly the same work. Figures go to ffi/README.md;
+//! nothing is asserted. Run: `cargo bench -p strato-ffi --bench step`.
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::ptr::null_mut;
+use strato::*;
+use strato_core::{ControllerConfig, Law, Measurement, Scenario, Simulation, TrackingController, Vector6};
+
+const SAMPLES: usize = 2000;
+const DT: f64 = 1e-3;
+
+fn recorded_measurements() -> Vec<Vector6> {
+    let scenario = Scenario { duration: SAMPLES as f64 * DT, measurement: Measurement::Sampled, ..Scenario::default() };
+    let mut sim = Simulation::new(&scenario).unwrap();
+    let mut ys = Vec::with_capacity(SAMPLES);
+    sim.run(|s| ys.push(s.x1)).unwrap();
+    ys
+}
+
+fn controller_step(c: &mut Criterion) {
+    let ys = recorded_measurements();
+    let times: Vec<f64> = (0..SAMPLES).scan(0.0, |t, _| {
+        let now = *t;
+        *t += DT;
+        Some(now)
+    }).collect();
+    let mut g = c.benchmark_group("controller_step");
+    for (law, code) in [(Law::Bnftsmc, STRATO_LAW_BNFTSMC), (Law::Bsmc, STRATO_LAW_BSMC)] {
+        let mut native = TrackingController::new(&ControllerConfig { law, ..ControllerConfig::default() }).unwrap();
+        let mut k = 0;
+        g.bench_function(format!("{} native TrackingController::step", law.name()), |b| {
+            b.iter(|| {
+                if k == SAMPLES {
+                    native.reset();
+                    k = 0;
+                }
+                let out = native.step(times[k], black_box(&ys[k]), DT);
+                k += 1;
+                black_box(out.map(|o| o.u))
+            })
+        });
+
+        let handle = unsafe {
+            let mut cfg = std::mem::zeroed::<strato_controller_config>();
+            strato_controller_config_default(&mut cfg);
+            cfg.law = code;
+            let mut h = null_mut();
+            assert_eq!(strato_controller_new(&cfg, &mut h, null_mut()), strato_status::Ok);
+            h
+        };
+        let ys6: Vec<[f64; 6]> = ys.iter().map(|y| (*y).into()).collect();
+        let mut u = [0.0; 6];
+        let mut k = 0;
+        g.bench_function(format!("{} ffi strato_controller_step", law.name()), |b| {
+            b.iter(|| unsafe {
+                if k == SAMPLES {
+                    strato_controller_reset(handle);
+                    k = 0;
+                }
+                let s = strato_controller_step(handle, times[k], black_box(ys6[k].as_ptr()), u.as_mut_ptr());
+                k += 1;
+                black_box((s, u))
+            })
+        });
+        unsafe { strato_controller_free(handle) };
+    }
+    g.finish();
+}
+
+criterion_group!(benches, controller_step);
+criterion_main!(benches);

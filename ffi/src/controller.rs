@@ -16,10 +16,20 @@ use strato_core::{ControlOutput, ReferencePoint, ReferenceSource, SampledReferen
 pub struct strato_controller {
     inner: TrackingController,
     sample_time: f64,
-    /// The output of the last accepted step (for the accessors).
-    last: Option<ControlOutput>,
+    /// What the accessors report of the last accepted step.
+    last: Option<LastSample>,
     /// Why the last refused call was refused (for strato_controller_last_error).
     last_error: Option<StepError>,
+}
+
+/// The part of a step's `ControlOutput` the accessors report (kept small: it is copied on every
+/// step).
+#[derive(Clone, Copy)]
+struct LastSample {
+    e1: Vector6,
+    s: Vector6,
+    u_raw: Vector6,
+    u: Vector6,
 }
 
 impl strato_controller {
@@ -27,15 +37,14 @@ impl strato_controller {
     fn step(&mut self, t: f64, y: &Vector6) -> Result<Vector6, StepError> {
         let saved = (*self.inner.state(), self.inner.is_initialized());
         let max_step = self.inner.config().max_step;
-        let result = (|| {
-            self.inner.initialize(y)?;
-            let out = self.inner.law(t, y)?;
+        let result = self.inner.initialize(y).and_then(|()| {
+            let out: ControlOutput = self.inner.law(t, y)?;
             self.inner.advance(&out, self.sample_time, max_step)?;
             Ok(out)
-        })();
+        });
         match result {
             Ok(out) => {
-                self.last = Some(out);
+                self.last = Some(LastSample { e1: out.e1, s: out.s, u_raw: out.u_raw, u: out.u });
                 self.last_error = None;
                 Ok(out.u)
             }

@@ -1,0 +1,119 @@
+/*
+ * closed_loop.c: the paper's scenario closed in C through libstrato (controller, airship and
+ * metrics handles), printing the metrics as one JSON object with the keys of
+ * `strato simulate --json`. run.sh compares them with the native sampled simulation.
+ *
+ * Usage: closed_loop [duration_s] [bnftsmc|bsmc]   (defaults: 20 bnftsmc)
+ * Time is accumulated as t += dt from 0.0, exactly as the native loop does.
+ */
+#include "strato.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int check(strato_status s, const char *what) {
+    if (s != STRATO_STATUS_OK) {
+        fprintf(stderr, "closed_loop: %s failed: %s\n", what, strato_status_message(s));
+        return 0;
+    }
+    return 1;
+}
+
+static void print_number(double x) {
+    /* NaN is libstrato's "never settled"; JSON has no NaN, and the CLI writes null. */
+    if (isnan(x)) {
+        printf("null");
+    } else {
+        printf("%.17g", x);
+    }
+}
+
+static void print_array(const char *key, const double v[6]) {
+    int i;
+    printf("\"%s\": [", key);
+    for (i = 0; i < 6; i++) {
+        print_number(v[i]);
+        printf(i < 5 ? ", " : "]");
+    }
+}
+
+static void print_metrics(const strato_metrics *m) {
+    printf("{\"iae_pos\": ");
+    print_number(m->iae_pos);
+    printf(", \"iae_att\": ");
+    print_number(m->iae_att);
+    printf(", \"itae_pos\": ");
+    print_number(m->itae_pos);
+    printf(", \"itae_att\": ");
+    print_number(m->itae_att);
+    printf(", \"ise_force\": ");
+    print_number(m->ise_force);
+    printf(", \"ise_torque\": ");
+    print_number(m->ise_torque);
+    printf(", ");
+    print_array("final_error", m->final_error);
+    printf(", \"settle_1m\": ");
+    print_number(m->settle_1m);
+    printf(", \"settle_0p1m\": ");
+    print_number(m->settle_0p1m);
+    printf(", ");
+    print_array("peak_u", m->peak_u);
+    printf(", ");
+    print_array("tv_u", m->tv_u);
+    printf("}\n");
+}
+
+int main(int argc, char **argv) {
+    double duration = argc > 1 ? atof(argv[1]) : 20.0;
+    const char *law = argc > 2 ? argv[2] : "bnftsmc";
+    strato_controller_config cfg;
+    strato_airship_config plant_cfg;
+    strato_config_error err;
+    strato_controller *ctrl = NULL;
+    strato_airship *ship = NULL;
+    strato_metrics_accumulator *acc = NULL;
+    strato_metrics metrics;
+    double y[6], u[6], e[6], dt, t = 0.0;
+    long k, steps;
+    int ok = 1;
+
+    if (!check(strato_controller_config_default(&cfg), "strato_controller_config_default")) return 1;
+    if (strcmp(law, "bsmc") == 0) {
+        cfg.law = STRATO_LAW_BSMC;
+    } else if (strcmp(law, "bnftsmc") != 0) {
+        fprintf(stderr, "closed_loop: unknown law %s\n", law);
+        return 2;
+    }
+    dt = cfg.sample_time;
+    if (strato_controller_new(&cfg, &ctrl, &err) != STRATO_STATUS_OK) {
+        fprintf(stderr, "closed_loop: %s\n", err.message);
+        return 1;
+    }
+    if (!check(strato_airship_config_default(&plant_cfg), "strato_airship_config_default")) return 1;
+    if (strato_airship_new(&plant_cfg, &ship, &err) != STRATO_STATUS_OK) {
+        fprintf(stderr, "closed_loop: %s\n", err.message);
+        return 1;
+    }
+    if (!check(strato_metrics_new(dt, &acc), "strato_metrics_new")) return 1;
+
+    steps = (long)floor(duration / dt + 0.5);
+    for (k = 0; k < steps && ok; k++) {
+        ok = check(strato_airship_x1(ship, y), "strato_airship_x1")
+            && check(strato_controller_step(ctrl, t, y, u), "strato_controller_step")
+            && check(strato_controller_e1(ctrl, e), "strato_controller_e1")
+            && check(strato_metrics_record(acc, t, e, u), "strato_metrics_record")
+            && check(strato_airship_step(ship, t, u, dt), "strato_airship_step");
+        t += dt;
+    }
+    ok = ok && check(strato_airship_x1(ship, y), "strato_airship_x1")
+        && check(strato_controller_tracking_error(ctrl, t, y, e), "strato_controller_tracking_error")
+        && check(strato_metrics_finish(acc, t, e, &metrics), "strato_metrics_finish");
+    if (ok) print_metrics(&metrics);
+
+    strato_metrics_free(acc);
+    strato_airship_free(ship);
+    strato_controller_free(ctrl);
+    return ok ? 0 : 1;
+}

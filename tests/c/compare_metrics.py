@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Compares two metrics JSON objects (closed_loop.c output and `strato simulate --json`).
+
+Usage: compare_metrics.py A.json B.json [--rel 1e-9]
+Every metric key of Table 2 must be present in both; numbers must agree to the relative
+tolerance, and "never settled" (null) must be null on both sides. Exit 1 on any difference.
+"""
+import json
+import math
+import sys
+
+KEYS = ["iae_pos", "iae_att", "itae_pos", "itae_att", "ise_force", "ise_torque", "final_error",
+        "settle_1m", "settle_0p1m", "peak_u", "tv_u"]
+
+
+def metrics_of(doc):
+    """The object holding the metrics (top level, or nested one level down)."""
+    if isinstance(doc, dict) and "iae_pos" in doc:
+        return doc
+    if isinstance(doc, dict):
+        for v in doc.values():
+            if isinstance(v, dict) and "iae_pos" in v:
+                return v
+    raise SystemExit("no metrics object (key iae_pos) found")
+
+
+def main():
+    args = sys.argv[1:]
+    rel = 1e-9
+    if "--rel" in args:
+        i = args.index("--rel")
+        rel = float(args[i + 1])
+        del args[i:i + 2]
+    a, b = (metrics_of(json.load(open(p))) for p in args)
+    worst, problems = 0.0, []
+    for key in KEYS:
+        if key not in a or key not in b:
+            problems.append(f"{key}: missing")
+            continue
+        va, vb = a[key], b[key]
+        la = va if isinstance(va, list) else [va]
+        lb = vb if isinstance(vb, list) else [vb]
+        if len(la) != len(lb):
+            problems.append(f"{key}: lengths {len(la)} != {len(lb)}")
+            continue
+        for i, (x, y) in enumerate(zip(la, lb)):
+            if x is None or y is None:
+                if x is not y:
+                    problems.append(f"{key}[{i}]: {x} vs {y}")
+                continue
+            if not (math.isfinite(x) and math.isfinite(y)):
+                problems.append(f"{key}[{i}]: non-finite {x} vs {y}")
+                continue
+            scale = max(abs(x), abs(y))
+            d = abs(x - y) / scale if scale > 0 else 0.0
+            worst = max(worst, d)
+            if d > rel:
+                problems.append(f"{key}[{i}]: {x!r} vs {y!r} (relative {d:.3g})")
+    for p in problems:
+        print("MISMATCH", p)
+    print(f"compare_metrics: {len(KEYS)} metrics, largest relative difference {worst:.3g} (tolerance {rel:g})")
+    sys.exit(1 if problems else 0)
+
+
+if __name__ == "__main__":
+    main()
