@@ -1,4 +1,7 @@
 //! `strato`: the paper's run, single scenarios and scenario files (issue 2).
+mod campaign;
+mod campaign_report;
+mod campaign_run;
 mod csv;
 mod figures;
 mod paper;
@@ -78,6 +81,29 @@ enum Command {
         /// Also write every sample to this CSV file.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Replay one case of a campaign: SCENARIO is then the campaign file, SEED the case seed.
+        #[arg(long, value_name = "SEED")]
+        case: Option<u64>,
+    },
+    /// A Monte Carlo robustness campaign over a campaign file.
+    Campaign {
+        /// Campaign file (TOML; see `strato campaign --print-example`).
+        config: Option<PathBuf>,
+        /// Number of cases (overrides the file).
+        #[arg(long)]
+        runs: Option<u64>,
+        /// Campaign seed (overrides the file).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output folder (cases.csv, summary.txt, report.html).
+        #[arg(long, default_value = "out/campaign")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Print an example campaign file.
+        #[arg(long)]
+        print_example: bool,
     },
     /// Scenario files.
     Scenario {
@@ -105,7 +131,7 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Simulate { scenario, law, preset, measurement, duration, dt, json, csv } => {
+        Command::Simulate { scenario, law, preset, measurement, duration, dt, json, csv, case } => {
             let opts = simulate::Overrides {
                 law: law.map(|l| match l {
                     LawArg::Bnftsmc => strato_core::Law::Bnftsmc,
@@ -122,7 +148,73 @@ fn main() -> ExitCode {
                 duration,
                 dt,
             };
-            simulate::run(scenario.as_deref(), &opts, json, csv.as_deref())
+            let base = match (case, scenario.as_deref()) {
+                (Some(seed), Some(file)) => match campaign::load(file) {
+                    Ok(c) => Some(c.case_from_seed(0, seed).scenario),
+                    Err(e) => {
+                        eprintln!("strato: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+                (Some(_), None) => {
+                    eprintln!("strato: --case needs the campaign file as SCENARIO");
+                    return ExitCode::from(2);
+                }
+                (None, Some(file)) => match scenario_file::load(file) {
+                    Ok(s) => Some(s),
+                    Err(e) => {
+                        eprintln!("strato: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+                (None, None) => None,
+            };
+            simulate::run(base.unwrap_or_default(), &opts, json, csv.as_deref())
+        }
+        Command::Campaign { config, runs, seed, out, jobs, print_example } => {
+            if print_example {
+                print!("{}", include_str!("../campaign-example.toml"));
+                return ExitCode::SUCCESS;
+            }
+            let mut cfg = match config.as_deref().map(campaign::load) {
+                Some(Ok(c)) => c,
+                Some(Err(e)) => {
+                    eprintln!("strato: {e}");
+                    return ExitCode::from(2);
+                }
+                None => {
+                    eprintln!("strato campaign: needs a campaign file (try --print-example)");
+                    return ExitCode::from(2);
+                }
+            };
+            cfg.runs = runs.unwrap_or(cfg.runs);
+            cfg.seed = seed.unwrap_or(cfg.seed);
+            if let Err(e) = std::fs::create_dir_all(&out) {
+                eprintln!("strato: {}: {e}", out.display());
+                return ExitCode::from(2);
+            }
+            let csv = out.join("cases.csv");
+            let started = std::time::Instant::now();
+            let rows = match campaign_run::run(&cfg, &csv, jobs, true) {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("strato campaign: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            let header = campaign_run::header(&cfg);
+            let name = config.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
+            let text = campaign_report::summary(&cfg, &name, &header, &rows);
+            let write = std::fs::write(out.join("summary.txt"), &text).map_err(|e| e.to_string())
+                .and_then(|_| campaign_report::write(&out, &cfg, &header, &rows, &text));
+            if let Err(e) = write {
+                eprintln!("strato campaign: {e}");
+                return ExitCode::from(1);
+            }
+            print!("{text}");
+            println!("
+{} cases in {:.1} s; wrote {}, summary.txt and report.html", rows.len(), started.elapsed().as_secs_f64(), csv.display());
+            ExitCode::SUCCESS
         }
         Command::Scenario { print_default, check } => {
             if let Some(path) = check {

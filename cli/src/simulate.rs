@@ -1,6 +1,5 @@
 //! `strato simulate`: one closed-loop run, its metrics as text or as one JSON object.
 use crate::csv::CsvSink;
-use crate::scenario_file;
 use std::path::Path;
 use std::process::ExitCode;
 use strato_core::{Law, Measurement, Preset, Scenario, Simulation};
@@ -54,17 +53,7 @@ pub fn sampling_warning(s: &Scenario) -> Option<String> {
 }
 
 /// Runs one scenario. Exit code 2 for a bad scenario, 1 for a failed run.
-pub fn run(file: Option<&Path>, o: &Overrides, json: bool, csv: Option<&Path>) -> ExitCode {
-    let mut s = match file {
-        Some(p) => match scenario_file::load(p) {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("strato: {e}");
-                return ExitCode::from(2);
-            }
-        },
-        None => Scenario::default(),
-    };
+pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> ExitCode {
     o.apply(&mut s);
     let mut sim = match Simulation::new(&s) {
         Ok(sim) => sim,
