@@ -1,0 +1,268 @@
+//! StratoAirship: the 6-DOF airship plant as an FMU model (fmu.md), for closed-loop
+//! co-simulation with StratoController. Inputs u (applied as given: the controller saturates) and
+//! d (added to the paper disturbance); outputs x1, nu and x2 = R nu. doStep(t, H) is
+//! `Plant::advance(t, state, u, H, max_step)`; a refused step (singular attitude) changes nothing.
+use crate::controller::push_model_parameters;
+use crate::model::{Model, ModelError};
+use crate::variable::{Causality as C, Table, Unit, Value, Variability as V};
+use strato_core::{ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, Vector6};
+
+const AXES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
+const BODY: [&str; 6] = ["vx", "vy", "vz", "p", "q", "r"];
+const INITIAL: [&str; 12] = ["x0", "y0", "z0", "phi0", "theta0", "psi0", "u0", "v0", "w0", "p0", "q0", "r0"];
+const U_NAMES: [&str; 6] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+const POS: [Unit; 6] = [Unit::Metre, Unit::Metre, Unit::Metre, Unit::Radian, Unit::Radian, Unit::Radian];
+const VEL: [Unit; 6] = [
+    Unit::MetrePerSecond,
+    Unit::MetrePerSecond,
+    Unit::MetrePerSecond,
+    Unit::RadianPerSecond,
+    Unit::RadianPerSecond,
+    Unit::RadianPerSecond,
+];
+const ACC: [Unit; 6] = [
+    Unit::MetrePerSecond2,
+    Unit::MetrePerSecond2,
+    Unit::MetrePerSecond2,
+    Unit::RadianPerSecond2,
+    Unit::RadianPerSecond2,
+    Unit::RadianPerSecond2,
+];
+const FORCE: [Unit; 6] = [Unit::Newton, Unit::Newton, Unit::Newton, Unit::NewtonMetre, Unit::NewtonMetre, Unit::NewtonMetre];
+
+/// What an airship variable stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Applied input u (body frame).
+    U(usize),
+    /// Extra x2-acceleration disturbance.
+    D(usize),
+    /// x1 = (position, attitude).
+    X1(usize),
+    /// nu = body velocities.
+    Nu(usize),
+    /// x2 = R nu.
+    X2(usize),
+    /// Initial state: x1(0) for i < 6, nu(0) for i >= 6.
+    Initial(usize),
+    /// Add the paper's D(t).
+    PaperDisturbance,
+    /// Model parameter (index into `ModelParams::fields()`).
+    Param(usize),
+    /// Longest RK4 substep.
+    MaxStep,
+}
+
+/// The airship FMU's model.
+#[derive(Debug, Clone)]
+pub struct AirshipModel {
+    params: ModelParams,
+    initial: [f64; 12],
+    paper_disturbance: bool,
+    max_step: f64,
+    u: Vector6,
+    d: Vector6,
+    plant: Option<Plant>,
+    state: PlantState,
+}
+
+impl AirshipModel {
+    fn initial_state(&self) -> PlantState {
+        PlantState { x1: Vector6::from_row_slice(&self.initial[..6]), nu: Vector6::from_row_slice(&self.initial[6..]) }
+    }
+
+    fn build(&self) -> Result<Plant, ConfigError> {
+        if !(self.max_step > 0.0 && self.max_step.is_finite()) {
+            return Err(ConfigError { section: None, field: "max_step", index: None, value: self.max_step, allowed: "max_step > 0" });
+        }
+        if self.initial_state().x2().is_err() {
+            return Err(ConfigError {
+            section: None,
+                field: "theta0",
+                index: None,
+                value: self.initial[4],
+                allowed: "|theta0| away from +-90 deg (R2 singular)",
+            });
+        }
+        let dist = if self.paper_disturbance { Disturbance::default() } else { Disturbance::None };
+        Plant::new(self.params, dist)
+    }
+}
+
+impl Model for AirshipModel {
+    type Role = Role;
+    const IDENTIFIER: &'static str = "StratoAirship";
+    const DESCRIPTION: &'static str =
+        "6-DOF stratospheric airship (model.md) with the paper's lumped disturbance, for closed-loop co-simulation";
+    const STEP_SIZE: f64 = 1e-3;
+    const STOP_TIME: f64 = 20.0;
+
+    fn table() -> Table<Role> {
+        let init = InitialState::default().state();
+        let mut t = Table::new();
+        for i in 0..6 {
+            t.push(format!("u.{}", U_NAMES[i]), C::Input, V::Continuous, FORCE[i], Value::Real(0.0),
+                format!("applied input {} (body frame; not saturated here)", U_NAMES[i]), "", Role::U(i));
+        }
+        for i in 0..6 {
+            t.push(format!("d.{}", AXES[i]), C::Input, V::Continuous, ACC[i], Value::Real(0.0),
+                format!("extra lumped disturbance on d2{}/dt2, added to D(t)", AXES[i]), "", Role::D(i));
+        }
+        for i in 0..6 {
+            t.push(AXES[i], C::Output, V::Continuous, POS[i], Value::Real(0.0),
+                format!("{} (x1: earth-frame position and attitude)", AXES[i]), "", Role::X1(i));
+        }
+        for i in 0..6 {
+            t.push(BODY[i], C::Output, V::Continuous, VEL[i], Value::Real(0.0),
+                format!("body velocity {} (nu)", BODY[i]), "", Role::Nu(i));
+        }
+        for i in 0..6 {
+            t.push(format!("d{}", AXES[i]), C::Output, V::Continuous, VEL[i], Value::Real(0.0),
+                format!("d{}/dt (x2 = R nu)", AXES[i]), "", Role::X2(i));
+        }
+        for i in 0..12 {
+            let (value, unit) = if i < 6 { (init.x1[i], POS[i]) } else { (init.nu[i - 6], VEL[i - 6]) };
+            let what = if i < 6 { format!("initial {}", AXES[i]) } else { format!("initial body velocity {}", BODY[i - 6]) };
+            let allowed = if i == 4 { "|theta0| away from +-90 deg" } else { "" };
+            t.push(INITIAL[i], C::Parameter, V::Fixed, unit, Value::Real(value), what, allowed, Role::Initial(i));
+        }
+        t.push("paper_disturbance", C::Parameter, V::Fixed, Unit::One, Value::Boolean(true),
+            "add the paper's lumped disturbance D(t) of eq. 60", "", Role::PaperDisturbance);
+        push_model_parameters(&mut t, &ModelParams::strato80(), "airship", Role::Param);
+        t.push("max_step", C::Parameter, V::Fixed, Unit::Second, Value::Real(1e-3),
+            "longest RK4 substep within one communication step", "> 0", Role::MaxStep);
+        t
+    }
+
+    fn new() -> Self {
+        let init = InitialState::default().state();
+        let mut initial = [0.0; 12];
+        initial[..6].copy_from_slice(init.x1.as_slice());
+        initial[6..].copy_from_slice(init.nu.as_slice());
+        Self {
+            params: ModelParams::strato80(),
+            initial,
+            paper_disturbance: true,
+            max_step: 1e-3,
+            u: Vector6::zeros(),
+            d: Vector6::zeros(),
+            plant: None,
+            state: init,
+        }
+    }
+
+    fn get(&mut self, role: Role, _time: f64) -> Result<Value, ModelError> {
+        Ok(Value::Real(match role {
+            Role::U(i) => self.u[i],
+            Role::D(i) => self.d[i],
+            Role::X1(i) => self.state.x1[i],
+            Role::Nu(i) => self.state.nu[i],
+            Role::X2(i) => self.state.x2()?[i],
+            Role::Initial(i) => self.initial[i],
+            Role::PaperDisturbance => return Ok(Value::Boolean(self.paper_disturbance)),
+            Role::Param(i) => self.params.fields()[i].1,
+            Role::MaxStep => self.max_step,
+        }))
+    }
+
+    fn set(&mut self, role: Role, value: Value) {
+        match (role, value) {
+            (Role::U(i), Value::Real(v)) => self.u[i] = v,
+            (Role::D(i), Value::Real(v)) => self.d[i] = v,
+            (Role::Initial(i), Value::Real(v)) => {
+                self.initial[i] = v;
+                // Before the run the outputs show the initial state.
+                self.state = self.initial_state();
+            }
+            (Role::PaperDisturbance, Value::Boolean(b)) => self.paper_disturbance = b,
+            (Role::Param(i), Value::Real(v)) => {
+                let name = self.params.fields()[i].0;
+                if let Some(f) = self.params.field_mut(name) {
+                    *f = v;
+                }
+            }
+            (Role::MaxStep, Value::Real(v)) => self.max_step = v,
+            _ => {}
+        }
+    }
+
+    fn parameters_changed(&mut self) {
+        self.plant = None;
+    }
+
+    fn initialize(&mut self, _start_time: f64) -> Result<(), ModelError> {
+        self.plant = Some(self.build()?);
+        self.state = self.initial_state();
+        Ok(())
+    }
+
+    fn retune(&mut self) -> Result<(), ModelError> {
+        // No tunable parameters: nothing to rebuild.
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<Option<String>, ModelError> {
+        let plant = self.plant.as_mut().expect("the glue steps only after initialisation");
+        plant.extra = self.d;
+        self.state = plant.advance(t, &self.state, &self.u, h, self.max_step)?;
+        Ok(None)
+    }
+
+    fn internal_state(&self) -> Vec<f64> {
+        let mut v = vec![self.plant.is_some() as u8 as f64];
+        v.extend(self.state.x1.iter());
+        v.extend(self.state.nu.iter());
+        v
+    }
+
+    fn restore_internal_state(&mut self, s: &[f64]) -> Result<(), String> {
+        if s.len() != 13 {
+            return Err(format!("airship state has {} numbers, expected 13", s.len()));
+        }
+        self.plant = match s[0] {
+            0.0 => None,
+            1.0 => Some(self.build().map_err(|e| e.to_string())?),
+            x => return Err(format!("flag {x} is not 0 or 1")),
+        };
+        let state = PlantState { x1: Vector6::from_row_slice(&s[1..7]), nu: Vector6::from_row_slice(&s[7..13]) };
+        if !state.is_finite() {
+            return Err("non-finite airship state".into());
+        }
+        self.state = state;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fresh_model_reports_the_table_starts() {
+        let t = AirshipModel::table();
+        let mut m = AirshipModel::new();
+        for v in t.rows() {
+            if let Some(start) = v.start {
+                assert_eq!(m.get(v.role, 0.0).unwrap(), start, "{}", v.name);
+            }
+        }
+        // Before the run the outputs are the initial state of the scenario.
+        assert_eq!(m.get(Role::X1(1), 0.0).unwrap(), Value::Real(460.0));
+        assert_eq!(m.get(Role::X2(0), 0.0).unwrap(), Value::Real(4.5));
+    }
+
+    #[test]
+    fn singular_initial_pitch_is_refused_at_initialisation() {
+        let mut m = AirshipModel::new();
+        m.set(Role::Initial(4), Value::Real(std::f64::consts::FRAC_PI_2));
+        let e = m.initialize(0.0).unwrap_err();
+        assert!(e.to_string().contains("theta0"), "{e}");
+    }
+}
+
+impl crate::description::Feedthrough for AirshipModel {
+    /// Every output is state: u and d act only through the step.
+    fn dependencies(_output: &str) -> Vec<String> {
+        Vec::new()
+    }
+}

@@ -1,0 +1,420 @@
+//! The variable table of an FMU: one row per FMI variable (name, value reference, causality,
+//! variability, initial, unit, start, description, allowed range) plus the model's own `role`
+//! that says which core quantity the row stands for. `modelDescription.xml`, the HTML
+//! documentation, the README table and every get/set derive from this one table.
+use std::fmt::Write as _;
+
+/// FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Kind {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+}
+
+impl Kind {
+    /// Position in per-kind arrays.
+    pub fn slot(self) -> usize {
+        match self {
+            Kind::Real => 0,
+            Kind::Integer => 1,
+            Kind::Boolean => 2,
+        }
+    }
+    /// `Real` / `Integer` / `Boolean` (the XML element).
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Real => "Real",
+            Kind::Integer => "Integer",
+            Kind::Boolean => "Boolean",
+        }
+    }
+}
+
+/// FMI causality (the subset these FMUs use).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set before the run (and, if tunable, between steps).
+    Parameter,
+    /// Set by the importer at each communication point.
+    Input,
+    /// Computed by the FMU.
+    Output,
+}
+
+impl Causality {
+    /// The XML spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// FMI variability (the subset these FMUs use).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Fixed after initialisation.
+    Fixed,
+    /// May change between communication points (re-validated when it does).
+    Tunable,
+    /// Changes only at communication points (sampled-data outputs).
+    Discrete,
+    /// Continuous-time quantity.
+    Continuous,
+}
+
+impl Variability {
+    /// The XML spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI `initial` attribute; inputs have none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    /// The start value is the value.
+    Exact,
+    /// Computed by the FMU.
+    Calculated,
+}
+
+impl Initial {
+    /// The XML spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// A value of one of the three kinds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// fmi2Real.
+    Real(f64),
+    /// fmi2Integer.
+    Integer(i32),
+    /// fmi2Boolean.
+    Boolean(bool),
+}
+
+impl Value {
+    /// The kind of this value.
+    pub fn kind(self) -> Kind {
+        match self {
+            Value::Real(_) => Kind::Real,
+            Value::Integer(_) => Kind::Integer,
+            Value::Boolean(_) => Kind::Boolean,
+        }
+    }
+    /// As text for documentation (shortest round-trip form for reals).
+    pub fn text(self) -> String {
+        match self {
+            Value::Real(x) => format!("{x:?}"),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+        }
+    }
+}
+
+/// Physical units of the FMUs (spec fmu.md: units go in `<UnitDefinitions>`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Unit {
+    /// Dimensionless (no unit attribute).
+    One,
+    /// m.
+    Metre,
+    /// rad.
+    Radian,
+    /// m/s.
+    MetrePerSecond,
+    /// rad/s.
+    RadianPerSecond,
+    /// m/s2.
+    MetrePerSecond2,
+    /// rad/s2.
+    RadianPerSecond2,
+    /// N.
+    Newton,
+    /// N.m.
+    NewtonMetre,
+    /// kg.
+    Kilogram,
+    /// kg.m2.
+    KilogramMetre2,
+    /// kg/m3.
+    KilogramPerMetre3,
+    /// m3.
+    Metre3,
+    /// s.
+    Second,
+    /// 1/rad (aerodynamic derivatives).
+    PerRadian,
+}
+
+impl Unit {
+    /// Every unit, in `<UnitDefinitions>` order.
+    pub const ALL: [Unit; 14] = [
+        Unit::Metre,
+        Unit::Radian,
+        Unit::MetrePerSecond,
+        Unit::RadianPerSecond,
+        Unit::MetrePerSecond2,
+        Unit::RadianPerSecond2,
+        Unit::Newton,
+        Unit::NewtonMetre,
+        Unit::Kilogram,
+        Unit::KilogramMetre2,
+        Unit::KilogramPerMetre3,
+        Unit::Metre3,
+        Unit::Second,
+        Unit::PerRadian,
+    ];
+
+    /// The unit's FMI name ("" when dimensionless).
+    pub fn name(self) -> &'static str {
+        match self {
+            Unit::One => "",
+            Unit::Metre => "m",
+            Unit::Radian => "rad",
+            Unit::MetrePerSecond => "m/s",
+            Unit::RadianPerSecond => "rad/s",
+            Unit::MetrePerSecond2 => "m/s2",
+            Unit::RadianPerSecond2 => "rad/s2",
+            Unit::Newton => "N",
+            Unit::NewtonMetre => "N.m",
+            Unit::Kilogram => "kg",
+            Unit::KilogramMetre2 => "kg.m2",
+            Unit::KilogramPerMetre3 => "kg/m3",
+            Unit::Metre3 => "m3",
+            Unit::Second => "s",
+            Unit::PerRadian => "1/rad",
+        }
+    }
+
+    /// The quantity, used as the name of the `<SimpleType>` that carries the unit.
+    pub fn quantity(self) -> &'static str {
+        match self {
+            Unit::One => "",
+            Unit::Metre => "Length",
+            Unit::Radian => "Angle",
+            Unit::MetrePerSecond => "Velocity",
+            Unit::RadianPerSecond => "AngularVelocity",
+            Unit::MetrePerSecond2 => "Acceleration",
+            Unit::RadianPerSecond2 => "AngularAcceleration",
+            Unit::Newton => "Force",
+            Unit::NewtonMetre => "Torque",
+            Unit::Kilogram => "Mass",
+            Unit::KilogramMetre2 => "MomentOfInertia",
+            Unit::KilogramPerMetre3 => "Density",
+            Unit::Metre3 => "Volume",
+            Unit::Second => "Time",
+            Unit::PerRadian => "PerAngle",
+        }
+    }
+
+    /// SI base-unit exponents (kg, m, s, rad).
+    pub fn base(self) -> [i32; 4] {
+        match self {
+            Unit::One => [0, 0, 0, 0],
+            Unit::Metre => [0, 1, 0, 0],
+            Unit::Radian => [0, 0, 0, 1],
+            Unit::MetrePerSecond => [0, 1, -1, 0],
+            Unit::RadianPerSecond => [0, 0, -1, 1],
+            Unit::MetrePerSecond2 => [0, 1, -2, 0],
+            Unit::RadianPerSecond2 => [0, 0, -2, 1],
+            Unit::Newton => [1, 1, -2, 0],
+            Unit::NewtonMetre => [1, 2, -2, 0],
+            Unit::Kilogram => [1, 0, 0, 0],
+            Unit::KilogramMetre2 => [1, 2, 0, 0],
+            Unit::KilogramPerMetre3 => [1, -3, 0, 0],
+            Unit::Metre3 => [0, 3, 0, 0],
+            Unit::Second => [0, 0, 1, 0],
+            Unit::PerRadian => [0, 0, 0, -1],
+        }
+    }
+}
+
+/// One row of the table.
+#[derive(Debug, Clone)]
+pub struct Variable<R> {
+    /// FMI name, e.g. `y.x`, `r1[4]`.
+    pub name: String,
+    /// Value reference (dense per kind, from 0, in table order).
+    pub vr: u32,
+    /// Base type.
+    pub kind: Kind,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// Physical unit.
+    pub unit: Unit,
+    /// Start value (none for calculated outputs).
+    pub start: Option<Value>,
+    /// What the variable means.
+    pub description: String,
+    /// The allowed range in words ("" when any finite value is allowed).
+    pub allowed: &'static str,
+    /// Integer variables: the allowed closed range.
+    pub int_range: Option<(i32, i32)>,
+    /// The model quantity behind the row.
+    pub role: R,
+}
+
+impl<R> Variable<R> {
+    /// `initial`, implied by the causality (parameters exact, outputs calculated, inputs none).
+    pub fn initial(&self) -> Option<Initial> {
+        match self.causality {
+            Causality::Parameter => Some(Initial::Exact),
+            Causality::Output => Some(Initial::Calculated),
+            Causality::Input => None,
+        }
+    }
+
+    /// Description with the allowed range appended, as written to the XML.
+    pub fn full_description(&self) -> String {
+        if self.allowed.is_empty() {
+            self.description.clone()
+        } else {
+            format!("{} (allowed: {})", self.description, self.allowed)
+        }
+    }
+}
+
+/// All variables of one model, with O(1) lookup by (kind, value reference).
+#[derive(Debug, Clone)]
+pub struct Table<R> {
+    rows: Vec<Variable<R>>,
+    by_kind: [Vec<usize>; 3],
+}
+
+impl<R: Copy> Table<R> {
+    /// An empty table.
+    pub fn new() -> Self {
+        Self { rows: Vec::new(), by_kind: [Vec::new(), Vec::new(), Vec::new()] }
+    }
+
+    /// Appends a row; its value reference is the next free one of its kind.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(
+        &mut self,
+        name: impl Into<String>,
+        causality: Causality,
+        variability: Variability,
+        unit: Unit,
+        start: Value,
+        description: impl Into<String>,
+        allowed: &'static str,
+        role: R,
+    ) -> &mut Variable<R> {
+        let kind = start.kind();
+        let list = &mut self.by_kind[kind.slot()];
+        let vr = list.len() as u32;
+        list.push(self.rows.len());
+        self.rows.push(Variable {
+            name: name.into(),
+            vr,
+            kind,
+            causality,
+            variability,
+            unit,
+            start: if causality == Causality::Output { None } else { Some(start) },
+            description: description.into(),
+            allowed,
+            int_range: None,
+            role,
+        });
+        self.rows.last_mut().expect("just pushed")
+    }
+
+    /// The row of (kind, vr).
+    #[inline]
+    pub fn get(&self, kind: Kind, vr: u32) -> Option<&Variable<R>> {
+        self.by_kind[kind.slot()].get(vr as usize).map(|&i| &self.rows[i])
+    }
+
+    /// All rows in table (and XML) order.
+    pub fn rows(&self) -> &[Variable<R>] {
+        &self.rows
+    }
+
+    /// A row by name.
+    pub fn by_name(&self, name: &str) -> Option<&Variable<R>> {
+        self.rows.iter().find(|v| v.name == name)
+    }
+
+    /// 1-based XML index of a row (ModelStructure refers to variables by index).
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.rows.iter().position(|v| v.name == name).map(|i| i + 1)
+    }
+
+    /// A GUID that changes whenever any row changes (FNV-1a over every column), so that an
+    /// importer holding a stale modelDescription.xml is refused at instantiation.
+    pub fn guid(&self, model_identifier: &str) -> String {
+        let mut text = String::from(model_identifier);
+        for v in &self.rows {
+            let _ = write!(
+                text,
+                "|{}:{}:{}:{}:{}:{}:{:?}:{}:{}",
+                v.name,
+                v.vr,
+                v.kind.name(),
+                v.causality.name(),
+                v.variability.name(),
+                v.unit.name(),
+                v.start,
+                v.description,
+                v.allowed
+            );
+        }
+        let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
+        for b in text.bytes() {
+            h ^= b as u128;
+            h = h.wrapping_mul(0x0000000001000000000000000000013B);
+        }
+        let x = format!("{h:032x}");
+        format!("{{{}-{}-{}-{}-{}}}", &x[0..8], &x[8..12], &x[12..16], &x[16..20], &x[20..32])
+    }
+}
+
+impl<R: Copy> Default for Table<R> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_are_dense_per_kind() {
+        // Lookup by value reference is an index: VRs must count up from 0 within each kind.
+        let mut t = Table::new();
+        t.push("a", Causality::Input, Variability::Continuous, Unit::Metre, Value::Real(0.0), "", "", 0);
+        t.push("b", Causality::Parameter, Variability::Fixed, Unit::One, Value::Integer(1), "", "", 1);
+        t.push("c", Causality::Output, Variability::Discrete, Unit::Newton, Value::Real(0.0), "", "", 2);
+        assert_eq!(t.get(Kind::Real, 1).unwrap().name, "c");
+        assert_eq!(t.get(Kind::Integer, 0).unwrap().name, "b");
+        assert!(t.get(Kind::Real, 2).is_none() && t.get(Kind::Boolean, 0).is_none());
+        assert_eq!(t.get(Kind::Real, 1).unwrap().start, None, "outputs have no start");
+        let g = t.guid("X");
+        assert_eq!(g.len(), 38);
+        t.push("d", Causality::Input, Variability::Continuous, Unit::Metre, Value::Real(0.0), "", "", 3);
+        assert_ne!(t.guid("X"), g, "a changed table must change the GUID");
+    }
+}
