@@ -235,6 +235,27 @@ pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// One case as a JSON line: what an external runner (the Dask/FMU runner) needs to run it
+/// exactly as the native campaign does, including the CSV columns it must write.
+pub fn plan_line(cfg: &CampaignConfig, case: &Case) -> String {
+    let s = &case.scenario;
+    let drawn: serde_json::Map<String, serde_json::Value> = case.drawn.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+    serde_json::json!({
+        "index": case.index,
+        "seed": case.seed.to_string(),
+        "law": s.controller.law.name(),
+        "measurement": s.measurement.name(),
+        "dt": s.dt,
+        "drawn": drawn,
+        "plant": s.plant_params(),
+        "nominal": s.model,
+        "scenario": s,
+        "columns": crate::campaign_run::header(cfg),
+        "criteria": cfg.criteria,
+    })
+    .to_string()
+}
+
 /// Parses and validates a campaign file.
 pub fn load(path: &std::path::Path) -> Result<CampaignConfig, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -104,6 +104,9 @@ enum Command {
         /// Print an example campaign file.
         #[arg(long)]
         print_example: bool,
+        /// Print the drawn cases as JSON lines (for external runners such as the Dask/FMU runner) and exit.
+        #[arg(long)]
+        plan: bool,
     },
     /// Scenario files.
     Scenario {
@@ -171,7 +174,7 @@ fn main() -> ExitCode {
             };
             simulate::run(base.unwrap_or_default(), &opts, json, csv.as_deref())
         }
-        Command::Campaign { config, runs, seed, out, jobs, print_example } => {
+        Command::Campaign { config, runs, seed, out, jobs, print_example, plan } => {
             if print_example {
                 print!("{}", include_str!("../campaign-example.toml"));
                 return ExitCode::SUCCESS;
@@ -189,6 +192,12 @@ fn main() -> ExitCode {
             };
             cfg.runs = runs.unwrap_or(cfg.runs);
             cfg.seed = seed.unwrap_or(cfg.seed);
+            if plan {
+                for i in 0..cfg.runs {
+                    println!("{}", campaign::plan_line(&cfg, &cfg.case(i)));
+                }
+                return ExitCode::SUCCESS;
+            }
             if let Err(e) = std::fs::create_dir_all(&out) {
                 eprintln!("strato: {}: {e}", out.display());
                 return ExitCode::from(2);
