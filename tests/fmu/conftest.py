@@ -1,0 +1,197 @@
+"""Shared helpers of the FMU tests: where the packaged FMUs are, an FMU2Slave with a logger that
+records every message, raw status calls, and the closed loop of scenario.md."""
+import math
+import os
+import shutil
+import sys
+import tempfile
+from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p, cast
+from pathlib import Path
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy import calloc, free
+
+# The FMUs always call the logger as logger(env, name, status, category, "%s", message). On
+# x86-64 a variadic pointer argument travels in the same register as a sixth fixed one, so a
+# six-argument callback reads it directly; fmpy's addLoggerProxy keeps one process-wide logger,
+# which would mix up the messages of several instances.
+LOGGER6 = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p, c_char_p)
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU_DIR = Path(os.environ.get("STRATO_FMU_DIR", ROOT / "target" / "fmu"))
+CTRL = FMU_DIR / "StratoController.fmu"
+SHIP = FMU_DIR / "StratoAirship.fmu"
+STRATO = ROOT / "target" / "release" / "strato"
+
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+AXES = ["x", "y", "z", "phi", "theta", "psi"]
+FORCES = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+
+_unzipped = {}
+
+
+def unzipped(path):
+    """One extraction per FMU per session (instances share the library, never state)."""
+    if path not in _unzipped:
+        _unzipped[path] = extract(str(path))
+    return _unzipped[path]
+
+
+class Fmu:
+    """An FMU2Slave whose logger records (status, category, message) of every call."""
+
+    def __init__(self, path, name="inst", logging_on=False, guid=None, instantiate=True):
+        self.md = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.messages = []
+        self.fmu = FMU2Slave(guid=guid or self.md.guid, unzipDirectory=unzipped(path),
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self._logger = LOGGER6(self._log)  # kept alive as long as the instance
+        cb = fmi2CallbackFunctions()
+        cb.logger = cast(self._logger, fmi2CallbackLoggerTYPE)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self.callbacks = cb
+        if instantiate:
+            self.fmu.instantiate(callbacks=cb, loggingOn=logging_on)
+
+    def _log(self, env, name, status, category, fmt, message):
+        if fmt != b"%s":  # messages must never go through the format string
+            message = b"<logger called with format " + fmt + b">"
+        self.messages.append((status, category.decode(), message.decode()))
+
+    def raw(self, function, *args):
+        """Calls an FMI function and returns its status without fmpy raising on errors."""
+        return self.fmu._functions[function](self.fmu.component, *args)
+
+    def init(self, start=0.0, stop=None, **params):
+        self.fmu.setupExperiment(startTime=start, stopTime=stop)
+        self.fmu.enterInitializationMode()
+        self.set(**params)
+        self.fmu.exitInitializationMode()
+        return self
+
+    def set(self, **values):
+        for name, v in values.items():
+            name = name.replace("__", ".")
+            if isinstance(v, bool):
+                self.fmu.setBoolean([self.vr[name]], [v])
+            elif isinstance(v, int):
+                self.fmu.setInteger([self.vr[name]], [v])
+            else:
+                self.fmu.setReal([self.vr[name]], [v])
+
+    def refs(self, names):
+        return [self.vr[n] for n in names]
+
+    def text(self):
+        return "\n".join(m for _, _, m in self.messages)
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+class Loop:
+    """The closed loop of scenario.md between a controller and an airship FMU (fmu.md):
+    y = airship.x1; ctrl.set(y); u = ctrl.get(u); airship.set(u); ctrl.doStep; airship.doStep."""
+
+    def __init__(self, law=1, name="loop", ctrl=None, ship=None):
+        self.ctrl = ctrl or Fmu(CTRL, name + "-ctrl")
+        self.ship = ship or Fmu(SHIP, name + "-ship")
+        if ctrl is None:
+            self.ctrl.init(law=law)
+        if ship is None:
+            self.ship.init()
+        self.x1 = self.ship.refs(AXES)
+        self.y = self.ctrl.refs(["y." + a for a in AXES])
+        self.out = self.ctrl.refs(["u." + f for f in FORCES] + ["err." + a for a in AXES])
+        self.uin = self.ship.refs(["u." + f for f in FORCES])
+        self.err = self.ctrl.refs(["err." + a for a in AXES])
+        self.t = 0.0
+
+    def step(self, h):
+        """One communication step; returns (t_k, e1_k, u_k)."""
+        self.ctrl.fmu.setReal(self.y, self.ship.fmu.getReal(self.x1))
+        out = self.ctrl.fmu.getReal(self.out)
+        u, e = out[:6], out[6:]
+        self.ship.fmu.setReal(self.uin, u)
+        t = self.t
+        self.ctrl.fmu.doStep(t, h)
+        self.ship.fmu.doStep(t, h)
+        self.t = t + h  # accumulated, exactly as the native loop does
+        return t, e, u
+
+    def final_error(self):
+        self.ctrl.fmu.setReal(self.y, self.ship.fmu.getReal(self.x1))
+        return self.ctrl.fmu.getReal(self.err)
+
+    def free(self):
+        self.ctrl.free()
+        self.ship.free()
+
+
+class Metrics:
+    """core's MetricsAccumulator, operation for operation (same order of float operations)."""
+
+    def __init__(self, dt):
+        self.dt = dt
+        self.iae = [0.0, 0.0]
+        self.itae = [0.0, 0.0]
+        self.ise = [0.0, 0.0]
+        self.peak = [0.0] * 6
+        self.tv = [0.0] * 6
+        self.prev = None
+        self.settle = [0.0, 0.0]
+        self.samples = 0
+
+    def _note(self, settle, t, e):
+        pos = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        for i, thr in enumerate((1.0, 0.1)):
+            if not pos < thr:
+                settle[i] = None
+            elif settle[i] is None:
+                settle[i] = t
+
+    def record(self, t, e, u):
+        dt = self.dt
+        pos = abs(e[0]) + abs(e[1]) + abs(e[2])
+        att = abs(e[3]) + abs(e[4]) + abs(e[5])
+        self.iae[0] += dt * pos
+        self.iae[1] += dt * att
+        self.itae[0] += dt * t * pos
+        self.itae[1] += dt * t * att
+        self.ise[0] += dt * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+        self.ise[1] += dt * (u[3] * u[3] + u[4] * u[4] + u[5] * u[5])
+        for i in range(6):
+            self.peak[i] = max(self.peak[i], abs(u[i]))
+            if self.prev is not None:
+                self.tv[i] += abs(u[i] - self.prev[i])
+        self.prev = list(u)
+        self._note(self.settle, t, e)
+        self.samples += 1
+
+    def finish(self, t_end, e_final):
+        settle = list(self.settle)
+        self._note(settle, t_end, e_final)
+        span = self.samples * self.dt
+        return {
+            "iae_pos": self.iae[0], "iae_att": self.iae[1],
+            "itae_pos": self.itae[0], "itae_att": self.itae[1],
+            "ise_force": self.ise[0], "ise_torque": self.ise[1],
+            "final_error": list(e_final),
+            "settle_1m": settle[0], "settle_0p1m": settle[1],
+            "peak_u": self.peak,
+            "tv_u": [v / span for v in self.tv] if span > 0 else [0.0] * 6,
+        }
+
+
+@pytest.fixture(scope="session", autouse=True)
+def packaged():
+    for f in (CTRL, SHIP):
+        assert f.exists(), f"{f} missing: run `cargo run --release -p strato-fmu --bin package-fmus`"
+    yield
+    for d in _unzipped.values():
+        shutil.rmtree(d, ignore_errors=True)

@@ -1,0 +1,66 @@
+"""The packaged FMUs: valid for fmpy, the zip layout of FMI 2.0, only the FMI functions exported,
+nothing but libc/libm needed, documentation generated from the variable table."""
+import subprocess
+import zipfile
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from conftest import CTRL, SHIP
+
+EXPORTS = {
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+}
+FMUS = [(CTRL, "StratoController"), (SHIP, "StratoAirship")]
+
+
+@pytest.mark.parametrize("path,ident", FMUS)
+def test_fmpy_validation_reports_no_problem(path, ident):
+    assert validate_fmu(str(path)) == []
+
+
+@pytest.mark.parametrize("path,ident", FMUS)
+def test_zip_layout(path, ident):
+    with zipfile.ZipFile(path) as z:
+        assert sorted(z.namelist()) == sorted(
+            ["modelDescription.xml", f"binaries/linux64/{ident}.so", "documentation/index.html"])
+        md = read_model_description(str(path))
+        assert md.coSimulation.modelIdentifier == ident
+        cs = md.coSimulation
+        assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate
+        assert cs.canSerializeFMUstate and cs.canNotUseMemoryManagementFunctions
+        doc = z.read("documentation/index.html").decode()
+        for v in md.modelVariables:  # every variable documented with its unit and start
+            assert f"<code>{v.name}</code>" in doc, v.name
+        assert "FMU2Slave" in doc  # the example
+
+
+@pytest.mark.parametrize("path,ident", FMUS)
+def test_library_exports_only_fmi_and_needs_only_libc(path, ident, tmp_path):
+    with zipfile.ZipFile(path) as z:
+        so = tmp_path / f"{ident}.so"
+        so.write_bytes(z.read(f"binaries/linux64/{ident}.so"))
+    nm = subprocess.run(["nm", "-D", "--defined-only", str(so)], check=True, capture_output=True, text=True).stdout
+    assert {line.split()[-1] for line in nm.splitlines() if line.strip()} == EXPORTS
+    ldd = subprocess.run(["ldd", str(so)], check=True, capture_output=True, text=True).stdout
+    libs = {line.split()[0] for line in ldd.splitlines() if line.strip()}
+    allowed = {"linux-vdso.so.1", "libc.so.6", "libm.so.6", "/lib64/ld-linux-x86-64.so.2"}
+    assert libs <= allowed, libs - allowed
+
+
+def test_model_structure_declares_feedthrough():
+    # u and err depend on the inputs; est and every airship output are state (no dependency).
+    md = read_model_description(str(CTRL))
+    deps = {u.variable.name: [d.name for d in u.dependencies] for u in md.outputs}
+    assert "y.theta" in deps["u.Fx"] and "y.x" in deps["err.x"]
+    assert deps["est.dx"] == [] and deps["est.Dpsi"] == []
+    ship = read_model_description(str(SHIP))
+    assert all(u.dependencies == [] for u in ship.outputs)

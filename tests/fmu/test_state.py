@@ -1,0 +1,113 @@
+"""FMU state: save/restore gives bitwise identical continuations; a serialized state restores
+into a new instance and in another process; reset equals a fresh instance."""
+import pickle
+import subprocess
+import sys
+
+from conftest import CTRL, ERROR, ROOT, SHIP, Fmu, Loop
+
+H = 1e-3
+
+
+def run(loop, n):
+    """n closed-loop steps; every u, e1 and the plant state as exact floats."""
+    rows = []
+    for _ in range(n):
+        t, e, u = loop.step(H)
+        rows.append((t, tuple(e), tuple(u)))
+    rows.append(tuple(loop.ship.fmu.getReal(list(range(18)))))
+    return rows
+
+
+def test_restore_at_5s_reruns_bitwise_identically():
+    loop = Loop(name="save")
+    run(loop, 5000)
+    t5 = loop.t
+    states = (loop.ctrl.fmu.getFMUstate(), loop.ship.fmu.getFMUstate())
+    first = run(loop, 1000)
+    loop.ctrl.fmu.setFMUstate(states[0])
+    loop.ship.fmu.setFMUstate(states[1])
+    loop.t = t5
+    again = run(loop, 1000)
+    assert again == first
+    loop.ctrl.fmu.freeFMUstate(states[0])
+    loop.ship.fmu.freeFMUstate(states[1])
+    loop.free()
+
+
+def serialized_at_5s():
+    loop = Loop(name="ser")
+    run(loop, 5000)
+    blobs = []
+    for f in (loop.ctrl, loop.ship):
+        s = f.fmu.getFMUstate()
+        blobs.append(f.fmu.serializeFMUstate(s))
+        f.fmu.freeFMUstate(s)
+    return loop, blobs
+
+
+def restore_into_new_instances(blobs, t):
+    ctrl, ship = Fmu(CTRL, "new-ctrl"), Fmu(SHIP, "new-ship")
+    for f, blob in ((ctrl, blobs[0]), (ship, blobs[1])):
+        s = f.fmu.deSerializeFMUstate(blob)
+        f.fmu.setFMUstate(s)
+        f.fmu.freeFMUstate(s)
+    loop = Loop(ctrl=ctrl, ship=ship)
+    loop.t = t
+    return loop
+
+
+def test_serialized_state_continues_identically_in_a_new_instance():
+    loop, blobs = serialized_at_5s()
+    t5 = loop.t
+    first = run(loop, 1000)
+    other = restore_into_new_instances(blobs, t5)
+    assert run(other, 1000) == first
+    loop.free()
+    other.free()
+
+
+def test_serialized_state_continues_identically_in_another_process(tmp_path):
+    loop, blobs = serialized_at_5s()
+    t5 = loop.t
+    first = run(loop, 1000)
+    loop.free()
+    state = tmp_path / "state.pickle"
+    state.write_bytes(pickle.dumps((blobs, t5)))
+    script = (
+        "import pickle, sys; sys.path.insert(0, sys.argv[1]);"
+        "from test_state import restore_into_new_instances, run;"
+        "blobs, t = pickle.loads(open(sys.argv[2], 'rb').read());"
+        "sys.stdout.buffer.write(pickle.dumps(run(restore_into_new_instances(blobs, t), 1000)))"
+    )
+    out = subprocess.run([sys.executable, "-c", script, str(ROOT / "tests" / "fmu"), str(state)],
+                         check=True, capture_output=True, cwd=tmp_path).stdout
+    assert pickle.loads(out) == first
+
+
+def test_foreign_and_truncated_states_are_refused():
+    _, blobs = serialized_at_5s()
+    ctrl = Fmu(CTRL, "foreign")
+    from ctypes import byref, c_void_p, create_string_buffer
+    for bad in (blobs[1], blobs[0][:-1], blobs[0] + b"\0", b"garbage" * 10, b"short"):
+        state = c_void_p()
+        buf = create_string_buffer(bad, len(bad))
+        assert ctrl.raw("fmi2DeSerializeFMUstate", buf, len(bad), byref(state)) == ERROR
+        assert state.value is None  # nothing written on failure
+    text = ctrl.text()
+    assert "StratoAirship" in text and "checksum" in text and "magic" in text and "too short" in text
+    ctrl.free()
+
+
+def test_reset_equals_a_fresh_instance():
+    fresh = Loop(name="fresh")
+    want = run(fresh, 1000)
+    fresh.free()
+    loop = Loop(name="reused", law=2)  # another law first, to prove reset forgets parameters too
+    run(loop, 700)
+    for f in (loop.ctrl, loop.ship):
+        f.fmu.reset()
+        f.init()
+    loop.t = 0.0
+    assert run(loop, 1000) == want
+    loop.free()
