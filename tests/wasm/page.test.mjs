@@ -168,6 +168,41 @@ test('a refused value is shown with core\'s message and the run goes on', async 
   assert.deepEqual(m.bnftsmc, cli('bnftsmc', 'continuous'), 'back to the paper run');
 });
 
+test('sampled at a lower rate: the page reproduces the CLI and the observer bias shows', async () => {
+  await page.selectOption('#measurement', 'sampled');
+  assert.equal(await page.isDisabled('#rate'), false, 'the rate control is enabled for sampled mode');
+  await page.selectOption('#rate', '200');
+  const m = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
+  for (const law of LAWS) {
+    const scenario = await page.evaluate((l) => window.strato.scenario(l), law);
+    assert.deepEqual([scenario.measurement, scenario.dt], ['sampled', 0.005]);
+    assert.deepEqual(m[law], cli(`${law}`, 'sampled-200hz'), `${law} at 200 Hz, bit for bit`);
+    assertClose(await shownMetrics(law), cli(law, 'sampled-200hz'), `${law} 200 Hz`);
+    assert.ok(m[law].iae_pos > cli(law, 'sampled').iae_pos, `${law}: 200 Hz tracks worse than 1 kHz`);
+  }
+  await page.selectOption('#measurement', 'continuous');
+  assert.equal(await page.isDisabled('#rate'), true);
+});
+
+test('play, pause and reset drive the live run', async () => {
+  await page.selectOption('#speed', '10');
+  await page.click('#reset');
+  assert.match(await page.textContent('#status'), /t = 0\.00 \/ 60 s · paused/);
+  await page.click('#play');
+  await page.waitForFunction(() => /running/.test(document.querySelector('#status').textContent));
+  await page.waitForFunction(() => window.strato.plotPoints()['pos-err'] > 10, null, { timeout: 20_000 });
+  await page.click('#play'); // now "Pause"
+  await new Promise((r) => setTimeout(r, 200)); // requests already sent come back
+  const t1 = await page.evaluate(() => window.strato.metrics().bnftsmc.iae_pos);
+  await new Promise((r) => setTimeout(r, 400));
+  const t2 = await page.evaluate(() => window.strato.metrics().bnftsmc.iae_pos);
+  assert.ok(t1 > 0, 'the run advanced');
+  assert.equal(t2, t1, 'paused: nothing advances');
+  assert.match(await page.textContent('#status'), /paused/);
+  await page.click('#reset');
+  assert.equal(await page.evaluate(() => window.strato.plotPoints()['pos-err']), 0, 'reset clears the plots');
+});
+
 test('no console errors over the whole session', () => {
   assert.deepEqual(problems, []);
 });

@@ -27,6 +27,11 @@ for law in bnftsmc bsmc; do
       >"$out/cli-$law-$m.json" 2>"$out/cli-$law-$m.stderr"
   done
 done
+# A lower sample rate (200 Hz) for the page's rate control: the sampled observer's bias grows.
+target/release/strato simulate --duration 60 --json --measurement sampled --dt 0.005 \
+  >"$out/cli-bnftsmc-sampled-200hz.json" 2>"$out/cli-bnftsmc-sampled-200hz.stderr"
+target/release/strato simulate --duration 60 --json --law bsmc --measurement sampled --dt 0.005 \
+  >"$out/cli-bsmc-sampled-200hz.json" 2>"$out/cli-bsmc-sampled-200hz.stderr"
 
 export STRATO_ROOT="$root" STRATO_WASM_TEST_OUT="$out"
 node --test --test-reporter=spec tests/wasm/package.test.mjs tests/wasm/page.test.mjs

@@ -1,6 +1,8 @@
-// The demo page: both laws run on the same scenario in two wasm Simulation objects, advanced in
-// batches every animation frame; each frame feeds the plots, the 3-D view and the metrics table.
-// No control or model code is here: every number comes from the core compiled to wasm.
+// The demo page: both laws run on the same scenario, each in its own Web Worker (law-worker.js,
+// one wasm Simulation each, so the two laws use both cores), advanced in batches; every batch
+// feeds the plots, the 3-D view and the metrics table. No control or model code is here: every
+// number comes from the core compiled to wasm. This thread loads the same wasm to validate the
+// controls synchronously (a refused value shows core's message at once) and for the reference.
 import init, { Simulation, columns } from './pkg/strato_wasm.js';
 import { Trace } from './trace.js';
 import { TimeSeriesPlots, PLOTTED_COLUMNS } from './plots.js';
@@ -8,24 +10,28 @@ import { TrajectoryView } from './trajectory.js';
 import { MetricsTable } from './metrics-table.js';
 
 const LAWS = ['bnftsmc', 'bsmc'];
-const FRAME_BUDGET_MS = 14; // compute per frame, leaving room to draw at 60 Hz
-const REDRAW_MS = 100; // plots and table redraw at 10 Hz: drawing every frame would halve the speed
-const CHUNK = 500; // steps per run() call between budget checks
+const REQUEST_STEPS = 4000; // steps per worker request, about 20 ms of compute
+const IN_FLIGHT = 2; // requests queued per worker, so that it never waits for the page
+const REDRAW_MS = 100; // plots, table and 3-D view redraw at 10 Hz
 const PLOT_INTERVAL = 0.05; // simulated seconds between plotted samples
+const MAX_LAG_S = 0.25; // a law that falls behind the chosen speed does not build a backlog
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
 const errorBox = $('error');
 
 const app = {
-  sims: null,
+  gen: 0, // generation of the run: replies of older runs are ignored
+  runners: null,
   traces: null,
   playing: false,
   overrides: {}, // scenario keys set by the test hook, applied over the controls
-  every: 1,
+  target: 0, // step index the chosen speed asks for
+  dt: 1e-3,
+  totalSteps: 0,
   lastFrame: null,
-  carry: 0,
-  rate: { simSeconds: 0, wallSeconds: 0, factor: 0 },
+  lastDraw: 0,
+  rate: { simSeconds: 0, wallSeconds: 0, factor: 0, lastTime: 0 },
   waiters: [],
 };
 
@@ -51,7 +57,7 @@ function settings() {
 }
 
 /** The scenario patch of one law: the controls, then the test hook's overrides, then the law. */
-function scenarioFor(s, law) {
+function patchFor(s, law) {
   const base = {
     duration: s.duration,
     dt: s.dt,
@@ -62,116 +68,146 @@ function scenarioFor(s, law) {
   return deepMerge(deepMerge(base, app.overrides), { controller: { law } });
 }
 
-/** Rebuilds both simulations from the controls; on a refused value keeps the old run. */
-function restart() {
-  const s = settings();
-  let next = {};
-  try {
-    for (const law of LAWS) {
-      const sim = new Simulation(scenarioFor(s, law));
-      next[law] = sim;
+/** The complete scenario of each law, built and validated by core; throws core's message. */
+function scenarios(s) {
+  const out = {};
+  for (const law of LAWS) {
+    const sim = new Simulation(patchFor(s, law));
+    try {
       if (s.preset !== 'strato80') sim.setPreset(s.preset);
       if (s.limitScale !== 1) sim.setLimitScale(s.limitScale);
+      out[law] = { scenario: sim.scenario(), totalSteps: sim.totalSteps, metrics: sim.metrics(), reference: sim.referencePath(400) };
+    } finally {
+      sim.free();
     }
+  }
+  return out;
+}
+
+/** Restarts both laws from the controls; on a refused value keeps the current run and throws. */
+function restart() {
+  let next;
+  try {
+    next = scenarios(settings());
   } catch (e) {
-    Object.values(next).forEach((sim) => sim.free());
     errorBox.textContent = e.message;
     throw e;
   }
   errorBox.textContent = '';
-  if (app.sims) Object.values(app.sims).forEach((sim) => sim.free());
-  app.sims = next;
   const first = next[LAWS[0]];
-  const scenario = first.scenario();
-  app.every = Math.max(1, Math.round(PLOT_INTERVAL / scenario.dt));
-  const capacity = Math.floor(first.totalSteps / app.every) + 2;
+  app.gen += 1;
+  app.dt = first.scenario.dt;
+  app.totalSteps = first.totalSteps;
+  app.duration = first.scenario.duration;
+  const every = Math.max(1, Math.round(PLOT_INTERVAL / app.dt));
+  const capacity = Math.floor(app.totalSteps / every) + 2;
   app.traces = Object.fromEntries(LAWS.map((law) => [law, new Trace(app.cols, PLOTTED_COLUMNS.concat(['x', 'y', 'z']), capacity)]));
-  app.limits = { u_max: scenario.controller.u_max, u_min: scenario.controller.u_min };
-  view.reset(first.referencePath(400), scenario.initial.position, capacity, LAWS);
-  app.carry = 0;
+  app.limits = { u_max: first.scenario.controller.u_max, u_min: first.scenario.controller.u_min };
+  for (const law of LAWS) {
+    const r = app.runners[law];
+    Object.assign(r, { inFlight: 0, requested: 0, stepIndex: 0, time: 0, finished: app.totalSteps === 0, metrics: next[law].metrics, scenario: next[law].scenario });
+    r.worker.postMessage({ type: 'build', gen: app.gen, scenario: next[law].scenario, every });
+  }
+  view.reset(first.reference, first.scenario.initial.position, capacity, LAWS);
+  app.target = 0;
+  app.rate.lastTime = 0;
   window.strato.finished = false;
   draw();
 }
 
-function finished() {
-  return LAWS.every((law) => app.sims[law].finished);
+const finished = () => LAWS.every((law) => app.runners[law].finished);
+
+/** Sends each idle worker its next request, up to the step the chosen speed asks for. */
+function pump() {
+  if (!app.playing) return;
+  for (const law of LAWS) {
+    const r = app.runners[law];
+    if (!r.ready) continue;
+    while (r.inFlight < IN_FLIGHT) {
+      const want = Math.floor(Math.min(app.target, app.totalSteps) - r.requested);
+      if (want < 1) break;
+      const steps = Math.min(want, REQUEST_STEPS);
+      r.inFlight += 1;
+      r.requested += steps;
+      r.worker.postMessage({ type: 'advance', gen: app.gen, steps });
+    }
+  }
 }
 
-/** Advances both laws by up to `want` steps within the frame budget; returns steps taken. */
-function advance(want) {
-  const t0 = performance.now();
-  let done = 0;
-  while (done < want && !finished() && performance.now() - t0 < FRAME_BUDGET_MS) {
-    const n = Math.min(CHUNK, want - done);
-    for (const law of LAWS) app.traces[law].append(app.sims[law].run(n, app.every));
-    done += n;
+function onReply(law, msg) {
+  const r = app.runners[law];
+  if (msg.type === 'ready') {
+    r.ready = true;
+    pump();
+    return;
   }
-  return done;
+  if (msg.gen !== app.gen) return; // a reply of a run that was replaced
+  if (msg.type === 'error') {
+    r.inFlight = 0;
+    errorBox.textContent = `${law}: ${msg.message}`;
+    setPlaying(false);
+    return;
+  }
+  app.traces[law].append(msg.batch);
+  Object.assign(r, { inFlight: r.inFlight - 1, stepIndex: msg.stepIndex, time: msg.time, finished: msg.finished, metrics: msg.metrics });
+  if (finished()) {
+    setPlaying(false);
+    draw();
+    window.strato.finished = true;
+    const metrics = currentMetrics();
+    app.waiters.splice(0).forEach((resolve) => resolve(metrics));
+  } else {
+    pump();
+  }
 }
 
 function frame(now) {
   requestAnimationFrame(frame);
   const wall = app.lastFrame === null ? 0 : Math.min(0.1, (now - app.lastFrame) / 1000);
   app.lastFrame = now;
-  if (!app.playing || !app.sims) return;
-  const dt = app.sims[LAWS[0]].scenario().dt;
+  if (!app.playing) return;
   const speed = $('speed').value;
-  let want;
-  if (speed === 'max') want = Number.MAX_SAFE_INTEGER;
-  else {
-    const exact = app.carry + (Number(speed) * wall) / dt;
-    want = Math.floor(exact);
-    app.carry = exact - want;
-  }
-  let done = 0;
-  try {
-    done = advance(want);
-  } catch (e) {
-    errorBox.textContent = e.message;
-    setPlaying(false);
-  }
-  if (done < want && speed !== 'max') app.carry = 0; // falling behind: show the speed reached
-  app.rate.simSeconds += done * dt;
+  const slowest = Math.min(...LAWS.map((law) => app.runners[law].stepIndex));
+  if (speed === 'max') app.target = Infinity;
+  else app.target = Math.min(app.target + (Number(speed) * wall) / app.dt, slowest + (Number(speed) * MAX_LAG_S) / app.dt);
+  pump();
+  const t = Math.min(...LAWS.map((law) => app.runners[law].time));
+  app.rate.simSeconds += t - app.rate.lastTime;
+  app.rate.lastTime = t;
   app.rate.wallSeconds += wall;
   if (app.rate.wallSeconds >= 0.5) {
     app.rate.factor = app.rate.simSeconds / app.rate.wallSeconds;
     app.rate.simSeconds = app.rate.wallSeconds = 0;
   }
-  if (finished() || now - (app.lastDraw ?? 0) >= REDRAW_MS) {
+  // Everything, the software-rendered 3-D view too, redraws at 10 Hz: the cores are for the laws.
+  if (now - app.lastDraw >= REDRAW_MS) {
     app.lastDraw = now;
     draw();
-  } else {
-    view.render();
-  }
-  if (finished()) {
-    setPlaying(false);
-    window.strato.finished = true;
-    const metrics = currentMetrics();
-    app.waiters.splice(0).forEach((resolve) => resolve(metrics));
   }
 }
 
 function currentMetrics() {
-  return Object.fromEntries(LAWS.map((law) => [law, app.sims[law].metrics()]));
+  return Object.fromEntries(LAWS.map((law) => [law, app.runners[law].metrics]));
 }
 
 function draw() {
-  const shown = $('law').value;
-  plots.update(app.traces[shown], app.limits);
+  plots.update(app.traces[$('law').value], app.limits);
   for (const law of LAWS) view.update(law, app.traces[law]);
   view.render();
   table.update(currentMetrics());
-  const sim = app.sims[LAWS[0]];
+  const t = Math.min(...LAWS.map((law) => app.runners[law].time));
   const state = finished() ? 'finished' : app.playing ? 'running' : 'paused';
   const speed = app.playing && app.rate.factor > 0 ? ` · ${Math.round(app.rate.factor)}× real time` : '';
-  status.textContent = `t = ${sim.time.toFixed(2)} / ${sim.scenario().duration} s · ${state}${speed}`;
+  status.textContent = `t = ${t.toFixed(2)} / ${app.duration} s · ${state}${speed}`;
   status.dataset.state = state;
 }
 
 function setPlaying(on) {
   app.playing = on && !finished();
   $('play').textContent = app.playing ? 'Pause' : 'Play';
-  app.rate = { simSeconds: 0, wallSeconds: 0, factor: app.rate.factor };
+  app.rate = { simSeconds: 0, wallSeconds: 0, factor: 0, lastTime: Math.min(...LAWS.map((law) => app.runners[law].time)) };
+  if (app.playing) pump();
+  if (app.traces) draw();
 }
 
 function wireControls() {
@@ -207,12 +243,13 @@ window.strato = {
     app.overrides = patch;
     $('speed').value = 'max';
     restart();
+    if (finished()) return Promise.resolve(currentMetrics());
     const done = new Promise((resolve) => app.waiters.push(resolve));
     setPlaying(true);
     return done;
   },
   metrics: () => currentMetrics(),
-  scenario: (law) => app.sims[law].scenario(),
+  scenario: (law) => structuredClone(app.runners[law].scenario ?? null),
   plotPoints: () => plots.pointCounts(),
   plotLast: () => plots.lastValues(),
   trajectoryPoints: () => view.pointCounts(),
@@ -224,6 +261,14 @@ app.cols = columns();
 const plots = new TimeSeriesPlots($('plots'));
 const view = new TrajectoryView($('trajectory'));
 const table = new MetricsTable($('metrics-table'), LAWS);
+app.runners = Object.fromEntries(
+  LAWS.map((law) => {
+    const worker = new Worker(new URL('./law-worker.js', import.meta.url), { type: 'module', name: law });
+    const r = { worker, ready: false, inFlight: 0, requested: 0, stepIndex: 0, time: 0, finished: false, metrics: null };
+    worker.onmessage = (e) => onReply(law, e.data);
+    return [law, r];
+  }),
+);
 {
   // The gain fields start at core's defaults.
   const probe = new Simulation();
@@ -234,4 +279,8 @@ const table = new MetricsTable($('metrics-table'), LAWS);
 wireControls();
 restart();
 requestAnimationFrame(frame);
+await Promise.all(LAWS.map((law) => new Promise((resolve) => {
+  const check = () => (app.runners[law].ready ? resolve() : setTimeout(check, 10));
+  check();
+})));
 window.strato.ready = true;
