@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Issue 6, distributed half: python/strato_campaign.py runs campaigns through the packaged FMUs
+# on a Dask LocalCluster; the tests compare its CSV with the native `strato campaign` for the
+# same seeds. FMUs are packaged into a private folder so that a parallel repackaging of
+# target/fmu cannot change them under the test.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$root"
+"$root/tests/setup/apt.sh" libclang-dev python3 python3-venv
+"$root/tests/setup/python.sh"
+target="${CARGO_TARGET_DIR:-$root/target}"
+echo "[campaign] cargo build --release -p strato-cli"
+cargo build --release -q -p strato-cli
+echo "[campaign] package the FMUs"
+cargo run --release -q -p strato-fmu --bin package-fmus -- --out "$target/campaign-tests/fmu" >/dev/null
+export STRATO="$target/release/strato" STRATO_FMU_DIR="$target/campaign-tests/fmu"
+echo "[campaign] pytest tests/campaign"
+"$root/.venv/bin/python" -m pytest -q -p no:cacheprovider tests/campaign

@@ -1,0 +1,185 @@
+"""The distributed campaign (python/strato_campaign.py) against the native `strato campaign`:
+the same seeds run through the FMUs on a Dask LocalCluster must give the native CSV — every
+numeric column to a relative 1e-9, status/pass/reason identical, and in fact the same bytes,
+since the co-simulation reproduces the native sampled loop bit for bit. Also: divergence and
+failed cases, resume from a partial CSV on an already running cluster, refusal of cases the FMUs
+cannot express, the command line, and Rust's float formatting."""
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(ROOT / "python"))
+
+import rust_format  # noqa: E402
+import strato_campaign  # noqa: E402
+import strato_case  # noqa: E402
+
+STRATO = Path(os.environ.get("STRATO", ROOT / "target" / "release" / "strato"))
+FMU_DIR = Path(os.environ.get("STRATO_FMU_DIR", ROOT / "target" / "fmu"))
+TEXT_COLUMNS = {"index", "seed", "law", "measurement", "status", "reason", "pass"}
+
+
+def native(config, out, jobs=2, runs=None):
+    cmd = [str(STRATO), "campaign", str(config), "--out", str(out), "--jobs", str(jobs)]
+    if runs is not None:
+        cmd += ["--runs", str(runs)]
+    subprocess.run(cmd, check=True, capture_output=True)
+    return out / "cases.csv"
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def assert_same_campaign(dask_csv, native_csv):
+    """Row by row: text columns identical, numeric ones within a relative 1e-9 (both empty, or
+    both numbers), then byte equality of the files (the stronger property that holds)."""
+    h_d, rows_d = read_rows(dask_csv)
+    h_n, rows_n = read_rows(native_csv)
+    assert h_d == h_n, "CSV headers differ"
+    assert [r[0] for r in rows_d] == [r[0] for r in rows_n], "different cases"
+    for rd, rn in zip(rows_d, rows_n):
+        for name, a, b in zip(h_n, rd, rn):
+            where = f"case {rn[0]} column {name}: dask {a!r} native {b!r}"
+            if name in TEXT_COLUMNS or a == "" or b == "":
+                assert a == b, where
+            else:
+                x, y = float(a), float(b)
+                assert math.isfinite(x) and math.isfinite(y), where
+                assert abs(x - y) <= 1e-9 * max(abs(x), abs(y)), where
+    assert Path(dask_csv).read_bytes() == Path(native_csv).read_bytes()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def built():
+    assert STRATO.is_file(), f"{STRATO} missing: cargo build --release -p strato-cli"
+    for name in ("StratoController.fmu", "StratoAirship.fmu"):
+        assert (FMU_DIR / name).is_file(), f"{FMU_DIR / name} missing: package-fmus"
+
+
+@pytest.fixture(scope="module")
+def twenty(tmp_path_factory):
+    """The 20-case campaign of mismatch.toml, natively and on a 2-worker LocalCluster."""
+    tmp = tmp_path_factory.mktemp("twenty")
+    native_csv = native(HERE / "mismatch.toml", tmp / "native")
+    cases = strato_campaign.load_plan(HERE / "mismatch.toml", strato=STRATO)
+    rows = strato_campaign.run_campaign(cases, tmp / "dask", workers=2, fmu_dir=FMU_DIR)
+    return cases, rows, tmp / "dask" / "cases.csv", native_csv
+
+
+def test_twenty_cases_equal_the_native_campaign(twenty):
+    cases, rows, dask_csv, native_csv = twenty
+    assert len(cases) == 20 and len(rows) == 20
+    assert_same_campaign(dask_csv, native_csv)
+
+
+def test_the_twenty_cases_cover_both_laws_and_both_outcomes(twenty):
+    # Otherwise the comparison above would not exercise what it claims to.
+    _, rows, dask_csv, _ = twenty
+    header, rows = read_rows(dask_csv)
+    col = {n: i for i, n in enumerate(header)}
+    assert {r[col["law"]] for r in rows} == {"bnftsmc", "bsmc"}
+    assert {r[col["measurement"]] for r in rows} == {"sampled"}
+    statuses = {r[col["status"]] for r in rows}
+    assert {"passed", "failed"} <= statuses
+    assert any(r[col["reason"]].startswith("|zeta_e| stayed below 1 m only from") for r in rows)
+    assert any(r[col["reason"]].startswith("|zeta_e| never stayed below 1 m") for r in rows)
+    for key in ("mismatch.m", "mismatch.Jz", "offset.x", "offset.psi", "limits.scale"):
+        assert len({r[col[key]] for r in rows}) == 20, f"{key} is not varied"
+
+
+def test_diverged_and_failed_cases_equal_the_native_campaign(tmp_path):
+    native_csv = native(HERE / "divergence.toml", tmp_path / "native")
+    cases = strato_campaign.load_plan(HERE / "divergence.toml", strato=STRATO)
+    strato_campaign.run_campaign(cases, tmp_path / "dask", workers=2, fmu_dir=FMU_DIR)
+    assert_same_campaign(tmp_path / "dask" / "cases.csv", native_csv)
+    header, rows = read_rows(native_csv)
+    col = {n: i for i, n in enumerate(header)}
+    diverged = [r for r in rows if r[col["status"]] == "error"]
+    assert len(diverged) == 1 and diverged[0][col["reason"]].startswith("diverged: |zeta_e| = ")
+    assert diverged[0][col["iae_pos"]] == "" and diverged[0][col["pass"]] == "0"
+    assert sum(r[col["status"]] == "failed" for r in rows) == 3
+
+
+def test_resume_on_a_running_cluster_redoes_only_missing_cases(twenty, tmp_path):
+    """A CSV cut after 17 rows (the last one torn) resumes on a cluster given by its scheduler
+    address: the kept rows are not recomputed, the missing three are, in case order."""
+    from distributed import LocalCluster
+    cases, _, _, native_csv = twenty
+    lines = Path(native_csv).read_text().splitlines(keepends=True)
+    kept = lines[:18]
+    marked = kept[5].split(",")
+    marked[11] = "kept-by-resume"  # reason column: proves row 4 was not recomputed
+    kept[5] = ",".join(marked)
+    out = tmp_path / "resume"
+    out.mkdir()
+    (out / "cases.csv").write_text("".join(kept) + lines[18][: len(lines[18]) // 2])
+    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None, silence_logs=40) as cluster:
+        strato_campaign.run_campaign(cases, out, scheduler=cluster.scheduler_address, fmu_dir=FMU_DIR)
+    got = (out / "cases.csv").read_text().splitlines(keepends=True)
+    assert got[5] == kept[5]
+    assert got[:5] + got[6:] == lines[:5] + lines[6:]
+
+
+def test_cases_the_fmus_cannot_express_are_refused(twenty, tmp_path):
+    cases = [dict(c) for c in twenty[0][:2]]
+    scen = dict(cases[1]["scenario"], measurement="continuous", noise={"std": [0.01] + [0.0] * 5, "seed": 1})
+    cases[1] = dict(cases[1], measurement="continuous", scenario=scen)
+    with pytest.raises(strato_campaign.CampaignError) as e:
+        strato_campaign.run_campaign(cases, tmp_path, fmu_dir=FMU_DIR)
+    assert "case 1 cannot run through the FMUs" in str(e.value)
+    assert "measurement = continuous: allowed sampled" in str(e.value)
+    assert "noise.std" in str(e.value)
+    assert not (tmp_path / "cases.csv").exists(), "nothing may run or be written"
+    # --skip-unsupported: the case becomes an error row saying why (run here without Dask).
+    r = strato_case.row(cases[1], strato_case.run_case(cases[1], None))
+    col = {n: i for i, n in enumerate(cases[1]["columns"])}
+    assert r[col["status"]] == "error" and r[col["pass"]] == "0"
+    assert r[col["reason"]].startswith("not expressible through the FMUs: measurement = continuous")
+    scaled = dict(cases[0], scenario=dict(cases[0]["scenario"],
+                                          disturbance={"kind": "paper", "scale": 2.0, "frequency_scale": 1.0}))
+    assert "disturbance scale = 2.0" in strato_case.unsupported(scaled)[0]
+
+
+def test_the_command_line(twenty, tmp_path):
+    _, _, _, native_csv = twenty
+    py, script = sys.executable, str(ROOT / "python" / "strato_campaign.py")
+    env = dict(os.environ, STRATO=str(STRATO), STRATO_FMU_DIR=str(FMU_DIR))
+    p = subprocess.run([py, script, str(HERE / "mismatch.toml"), "--runs", "3", "--out", str(tmp_path / "cli"),
+                        "--workers", "1"], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert "3 cases on a LocalCluster of 1 workers" in p.stdout
+    first3 = "".join(Path(native_csv).read_text().splitlines(keepends=True)[:4])
+    assert (tmp_path / "cli" / "cases.csv").read_text() == first3
+    # Bad input: a clear message and exit status 2, never a traceback.
+    p = subprocess.run([py, script, str(tmp_path / "nope.toml"), "--out", str(tmp_path / "x")],
+                       capture_output=True, text=True, env=env)
+    assert p.returncode == 2 and "nope.toml" in p.stderr and "Traceback" not in p.stderr
+    p = subprocess.run([py, script, str(HERE / "mismatch.toml"), "--workers", "0"], capture_output=True, text=True, env=env)
+    assert p.returncode == 2 and "invalid --workers 0: allowed >= 1" in p.stderr
+
+
+@pytest.mark.parametrize("x, text", [
+    (1.0, "1"), (0.001, "0.001"), (1e-7, "0.0000001"), (-0.0, "-0"), (1e21, "1000000000000000000000"),
+    (4.142999999999718, "4.142999999999718"), (55211.740268415735, "55211.740268415735"),
+    (float("nan"), "NaN"), (float("inf"), "inf"),
+])
+def test_floats_are_written_as_rust_writes_them(x, text):
+    assert rust_format.display(x) == text
+
+
+def test_rust_exponent_and_fixed_formats():
+    assert rust_format.exponent(72.01, 3) == "7.201e1"
+    assert rust_format.exponent(1.2345e-5, 4) == "1.2345e-5"
+    assert rust_format.exponent(7.8671, 4) == "7.8671e0"
+    assert rust_format.fixed(5.7249999, 3) == "5.725"
