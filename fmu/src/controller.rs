@@ -374,7 +374,6 @@ impl Model for ControllerModel {
     }
 
     fn get(&mut self, role: Role, time: f64) -> Result<Value, ModelError> {
-        let mut cfg = self.config;
         Ok(Value::Real(match role {
             Role::Y(i) => self.y[i],
             Role::RefPos(i) => self.reference.pos[i],
@@ -384,8 +383,9 @@ impl Model for ControllerModel {
             Role::Err(i) => self.ensure_output(time)?.e1[i],
             Role::EstVel(i) => self.ensure_controller()?.x2_hat()[i],
             Role::EstDist(i) => self.ensure_controller()?.d_hat()[i],
-            Role::Scalar(s) => *scalar(&mut cfg, s),
-            Role::Channel(ch, i) => channel_array(&mut cfg, ch)[i],
+            // Copy only for parameters: outputs are read every step and the config is ~1 KiB.
+            Role::Scalar(s) => *scalar(&mut self.config.clone(), s),
+            Role::Channel(ch, i) => channel_array(&mut self.config.clone(), ch)[i],
             Role::Nominal(i) => self.config.nominal.fields()[i].1,
             Role::Law => return Ok(Value::Integer(self.law)),
             Role::Switching => return Ok(Value::Integer(self.switching)),

@@ -81,8 +81,11 @@ def test_readme_example_runs():
     # The README's "Use the FMUs" example, run as a user would.
     out = subprocess.run([sys.executable, str(ROOT / "tests" / "fmu" / "example_closed_loop.py"), str(CTRL.parent)],
                          check=True, capture_output=True, text=True, cwd=ROOT).stdout
-    assert out.startswith("t = 5.000 s, position error = "), out
-    assert float(out.split("=")[-1].split()[0]) < 60.0  # started 60 m off the helix, converging
+    lines = out.splitlines()
+    assert lines[-1].startswith("t = 5.000 s, position error = "), out
+    assert float(lines[-1].split("=")[-1].split()[0]) < 60.0  # started 60 m off the helix, converging
+    # fmpy's default logger shows the controller's sampling warning, once.
+    assert [l for l in lines if l.startswith("[WARNING]")] == [l for l in lines[:-1]] and len(lines) == 2
 
 
 def test_readme_includes_the_example_and_the_generated_tables_verbatim():
