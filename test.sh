@@ -8,7 +8,9 @@ export CARGO_TERM_COLOR=never
 tests/setup/apt.sh libclang-dev valgrind pkg-config
 
 echo "== cargo test (workspace)"
-cargo test --workspace --all-targets
+# --release: the tests share one optimised build with the FMU, C and CLI artefacts below, and
+# the scenario tests run at full speed.
+cargo test --workspace --all-targets --release
 
 for part in tests/*/run.sh; do
   echo "== $part"
