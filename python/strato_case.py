@@ -14,6 +14,8 @@ import tempfile
 import zipfile
 from ctypes import byref, c_double, c_uint
 
+import numpy as np
+
 from fmpy import calloc, free, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
@@ -21,7 +23,7 @@ from fmpy.logging import addLoggerProxy
 from distributed.diagnostics.plugin import WorkerPlugin
 
 from rust_format import display, exponent, fixed
-from strato_metrics import MetricsAccumulator
+from strato_metrics import MetricsAccumulator, position_norm
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")
 FORCES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
@@ -255,42 +257,53 @@ def _closed_loop(case, ctrl, ship):
     err_vr = ctrl.file.vr([f"err.{a}" for a in AXES])
     u_vr = ship.file.vr([f"u.{f}" for f in FORCES])
     y = (c_double * 6)()
-    out = (c_double * 12)()
+    # One chunk of samples (sat(u_k), e1_k) written by fmi2GetReal straight into numpy rows.
+    chunk = np.zeros((DIVERGENCE_CHUNK, 12))
+    rows = [(c_double * 12).from_buffer(chunk, 96 * j) for j in range(DIVERGENCE_CHUNK)]
+    ts = np.zeros(DIVERGENCE_CHUNK)
+    cc, sc = ctrl.c, ship.c
+    c_set, c_get, c_step = ctrl._set_real, ctrl._get_real, ctrl._do_step
+    s_set, s_get, s_step = ship._set_real, ship._get_real, ship._do_step
     metrics = MetricsAccumulator(dt)
-    diverged = None
     t = 0.0
     k = 0
     try:
         while k < n:
-            ship.get_real(x1_vr, 6, y)      # y_k = x1(t_k) (no noise)
-            ctrl.set_real(y_vr, 6, y)
-            ctrl.get_real(out_vr, 12, out)  # sat(u_k), e1_k
-            ship.set_real(u_vr, 6, out)     # the first 6 of out are u
-            ctrl.do_step(t, dt)
-            ship.do_step(t, dt)
-            v = out[:]
-            u, e = v[:6], v[6:]
-            metrics.record(t, e, u)
-            if diverged is None:
-                pos = _norm3(e)
-                if not pos <= limit:
-                    diverged = (t, pos)
-            t = t + dt  # accumulated, never k * dt
-            k += 1
-            if diverged is not None and (k % DIVERGENCE_CHUNK == 0):
-                break
-        if diverged is not None:
-            dt_, pos = diverged
-            return {"metrics": None, "missed": None, "pass": False,
-                    "failure": f"diverged: |zeta_e| = {exponent(pos, 3)} m > {display(limit)} m at t = {fixed(dt_, 3)} s"}
+            m = min(DIVERGENCE_CHUNK, n - k)
+            for j in range(m):
+                row = rows[j]
+                if s_get(sc, x1_vr, 6, y) > WARNING:          # y_k = x1(t_k) (no noise)
+                    raise ship.fail("fmi2GetReal")
+                if c_set(cc, y_vr, 6, y) > WARNING:
+                    raise ctrl.fail("fmi2SetReal")
+                if c_get(cc, out_vr, 12, row) > WARNING:      # sat(u_k), e1_k
+                    raise ctrl.fail("fmi2GetReal")
+                if s_set(sc, u_vr, 6, row) > WARNING:         # the first 6 of the row are u
+                    raise ship.fail("fmi2SetReal")
+                if c_step(cc, t, dt, 1) > WARNING:
+                    raise ctrl.fail("fmi2DoStep")
+                if s_step(sc, t, dt, 1) > WARNING:
+                    raise ship.fail("fmi2DoStep")
+                ts[j] = t
+                t = t + dt  # accumulated, never k * dt
+            k += m
+            u, e = chunk[:m, :6], chunk[:m, 6:]
+            # Checked per sample, acted on at the end of the chunk, as the native run does.
+            norm = position_norm(e)
+            over = np.flatnonzero(~(norm <= limit))
+            if len(over):
+                first = over[0]
+                return {"metrics": None, "missed": None, "pass": False,
+                        "failure": f"diverged: |zeta_e| = {exponent(float(norm[first]), 3)} m > {display(limit)} m "
+                                   f"at t = {fixed(float(ts[first]), 3)} s"}
+            metrics.record(ts[:m], e, u)
         ship.get_real(x1_vr, 6, y)
         ctrl.set_real(y_vr, 6, y)
         final = (c_double * 6)()
         ctrl.get_real(err_vr, 6, final)
     except FmuError as e:
         return {"metrics": None, "failure": f"{e} at t = {fixed(t, 3)} s", "missed": None, "pass": False}
-    m = metrics.finish(t, final[:])
-    return judge(m, case["criteria"])
+    return judge(metrics.finish(t, final[:]), case["criteria"])
 
 
 def judge(m, criteria):
