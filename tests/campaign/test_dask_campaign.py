@@ -5,6 +5,7 @@ since the co-simulation reproduces the native sampled loop bit for bit. Also: di
 failed cases, resume from a partial CSV on an already running cluster, refusal of cases the FMUs
 cannot express, the command line, and Rust's float formatting."""
 import csv
+import json
 import math
 import os
 import shutil
@@ -183,3 +184,22 @@ def test_rust_exponent_and_fixed_formats():
     assert rust_format.exponent(1.2345e-5, 4) == "1.2345e-5"
     assert rust_format.exponent(7.8671, 4) == "7.8671e0"
     assert rust_format.fixed(5.7249999, 3) == "5.725"
+
+
+@pytest.mark.parametrize("law", ["bnftsmc", "bsmc"])
+def test_every_metric_of_one_case_equals_strato_simulate(law, tmp_path):
+    """The per-channel metrics behind the CSV columns (peak_u, tv_u, final_error per axis, ...)
+    of the paper's scenario, sampled, 20 s, equal `strato simulate --json` exactly."""
+    config = tmp_path / "one.toml"
+    config.write_text(f'runs = 1\nlaws = ["{law}"]\nmeasurements = ["sampled"]\n[scenario]\nduration = 20.0\n')
+    [case] = strato_campaign.load_plan(config, strato=STRATO)
+    p = subprocess.run([str(STRATO), "simulate", "--measurement", "sampled", "--duration", "20", "--law", law,
+                        "--json"], check=True, capture_output=True, text=True)
+    expected = json.loads(p.stdout)
+    fmus = strato_case.StratoFmus.from_dir(FMU_DIR).setup()
+    try:
+        got = strato_case.run_case(case, fmus)
+    finally:
+        fmus.teardown()
+    assert got["failure"] is None, got["failure"]
+    assert got["metrics"] == expected

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Benchmark (issue 6, not an assertion): cases per second of 60 s cases (bench60.toml: 40 sampled
+# cases at dt = 1 ms), native `strato campaign --jobs 1` and `--jobs 2` (best of REPEAT runs),
+# and the Dask/FMU path on a 2-worker LocalCluster. Run tests/campaign/run.sh first (builds).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$root"
+target="${CARGO_TARGET_DIR:-$root/target}"
+strato="$target/release/strato"
+cfg=tests/campaign/bench60.toml
+repeat=${REPEAT:-3}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+runs=$(sed -n 's/^runs = //p' "$cfg")
+echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+for jobs in 1 2; do
+  best=
+  for _ in $(seq "$repeat"); do
+    rm -rf "$out/n"
+    s=$(date +%s.%N); "$strato" campaign "$cfg" --out "$out/n" --jobs "$jobs" >/dev/null 2>&1; e=$(date +%s.%N)
+    best=$(python3 -c "t=$e-$s; b='$best'; print(min(t, float(b)) if b else t)")
+  done
+  python3 -c "print(f'native --jobs $jobs: $runs cases in {$best:.2f} s = {$runs/$best:.2f} cases/s')"
+done
+if [ "${DASK:-1}" = 1 ]; then
+  rm -rf "$out/d"
+  s=$(date +%s.%N)
+  STRATO="$strato" STRATO_FMU_DIR="${STRATO_FMU_DIR:-$target/campaign-tests/fmu}" \
+    "$root/.venv/bin/python" python/strato_campaign.py "$cfg" --out "$out/d" --workers 2 >/dev/null
+  e=$(date +%s.%N)
+  python3 -c "t=$e-$s; print(f'dask/FMU, 2 workers (incl. cluster start): $runs cases in {t:.2f} s = {$runs/t:.2f} cases/s')"
+  cmp -s "$out/n/cases.csv" "$out/d/cases.csv" && echo "dask/FMU CSV = native CSV (bytes)" || echo "dask/FMU CSV differs from native"
+fi
