@@ -150,10 +150,16 @@ def run_campaign(cases, out, scheduler=None, workers=2, fmu_dir=None, skip_unsup
             for name in WORKER_MODULES:
                 client.upload_file(str(HERE / name))
             client.register_plugin(strato_case.StratoFmus.from_dir(fmu_dir), name=strato_case.StratoFmus.name)
-            futures = client.map(strato_case.run_case_on_worker, todo, pure=False)
+            futures = {client.submit(strato_case.run_case_on_worker, c, pure=False): c for c in todo}
             with open(csv, "a") as f:
                 for n, fut in enumerate(as_completed(futures), 1):
-                    index, r = fut.result()
+                    case = futures[fut]
+                    try:
+                        index, r = fut.result()
+                    except Exception as e:  # a worker lost mid-case: still one failed case
+                        index = case["index"]
+                        r = strato_case.row(case, {"metrics": None, "missed": None, "pass": False,
+                                                   "failure": f"Dask task failed: {type(e).__name__}: {e}"})
                     done[index] = r
                     f.write(",".join(r) + "\n")
                     f.flush()

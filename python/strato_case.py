@@ -17,6 +17,7 @@ from ctypes import byref, c_double, c_uint
 import numpy as np
 
 from fmpy import calloc, free, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.logging import addLoggerProxy
@@ -125,6 +126,17 @@ class FmuError(Exception):
     """An FMI call returned Error/Discard/Fatal; the message is what the FMU logged."""
 
 
+def _log(env, name, status, category, message):
+    if status > WARNING:
+        _ERRORS.setdefault(name.decode(errors="replace"), []).append(message.decode(errors="replace"))
+
+
+# fmpy's logger proxy (it formats the variadic message) keeps ONE Python logger per process, so
+# every instance registers this same one, which files messages by instance name.
+_ERRORS = {}
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+
+
 class Instance:
     """An FMU2Slave with a logger that keeps the last error message, and raw FMI calls for the
     per-step path (preallocated ctypes arrays, no list building per call)."""
@@ -132,11 +144,11 @@ class Instance:
     def __init__(self, fmu, name):
         self.file = fmu
         self.name = name
-        self.errors = []
+        self.errors = _ERRORS.setdefault(name, [])
         self.slave = FMU2Slave(guid=fmu.md.guid, unzipDirectory=fmu.directory,
                                modelIdentifier=fmu.md.coSimulation.modelIdentifier, instanceName=name)
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(self._log)
+        cb.logger = _LOGGER
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(byref(cb))
@@ -146,27 +158,27 @@ class Instance:
         self.c = self.slave.component
         self._set_real, self._get_real, self._do_step = f["fmi2SetReal"], f["fmi2GetReal"], f["fmi2DoStep"]
 
-    def _log(self, env, name, status, category, message):
-        if status > WARNING:
-            self.errors.append(message.decode(errors="replace"))
-
     def fail(self, what):
         msg = self.errors[-1] if self.errors else f"{what} failed"
         return FmuError(f"{self.name}: {msg}")
 
     def initialize(self, values):
-        """setupExperiment(0), then every parameter in initialization mode."""
-        self.slave.setupExperiment(startTime=0.0)
-        self.slave.enterInitializationMode()
-        for name, value in values.items():
-            v = self.file.vars[name]
-            if v.type == "Boolean":
-                self.slave.setBoolean([v.valueReference], [bool(value)])
-            elif v.type == "Integer":
-                self.slave.setInteger([v.valueReference], [int(value)])
-            else:
-                self.slave.setReal([v.valueReference], [float(value)])
-        self.slave.exitInitializationMode()
+        """setupExperiment(0), then every parameter in initialization mode. A refused value
+        (the FMU validates them as core does) is an FmuError with the FMU's message."""
+        try:
+            self.slave.setupExperiment(startTime=0.0)
+            self.slave.enterInitializationMode()
+            for name, value in values.items():
+                v = self.file.vars[name]
+                if v.type == "Boolean":
+                    self.slave.setBoolean([v.valueReference], [bool(value)])
+                elif v.type == "Integer":
+                    self.slave.setInteger([v.valueReference], [int(value)])
+                else:
+                    self.slave.setReal([v.valueReference], [float(value)])
+            self.slave.exitInitializationMode()
+        except FMICallException as e:
+            raise self.fail(str(e))
 
     def set_real(self, vr, n, buf):
         if self._set_real(self.c, vr, n, buf) > WARNING:
@@ -186,6 +198,7 @@ class Instance:
         except Exception:
             pass  # an instance in error cannot terminate; freeing it is still allowed
         self.slave.freeInstance()
+        _ERRORS.pop(self.name, None)
 
 
 def controller_values(case):

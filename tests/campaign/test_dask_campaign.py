@@ -203,3 +203,26 @@ def test_every_metric_of_one_case_equals_strato_simulate(law, tmp_path):
         fmus.teardown()
     assert got["failure"] is None, got["failure"]
     assert got["metrics"] == expected
+
+
+def test_a_case_the_fmu_refuses_is_an_error_row_with_the_fmus_reason(tmp_path):
+    """Actuator limits scaled to 0 (u_max = u_min): natively "invalid case: ..."; through the FMUs
+    the controller refuses the parameters, and the row says so in the controller's own words
+    (the logger must file each message under its own instance, not the last one created)."""
+    config = tmp_path / "zero.toml"
+    config.write_text('runs = 2\nmeasurements = ["sampled"]\n[scenario]\nduration = 1.0\n'
+                      '[vary]\n"limits.scale" = { dist = "uniform", low = 0.0, high = 0.0 }\n')
+    _, native_rows = read_rows(native(config, tmp_path / "native"))
+    cases = strato_campaign.load_plan(config, strato=STRATO)
+    fmus = strato_case.StratoFmus.from_dir(FMU_DIR).setup()
+    try:
+        rows = [strato_case.row(c, strato_case.run_case(c, fmus)) for c in cases]
+    finally:
+        fmus.teardown()
+    col = {n: i for i, n in enumerate(cases[0]["columns"])}
+    for r, n in zip(rows, native_rows):
+        assert r[col["status"]] == n[col["status"]] == "error"
+        assert "invalid controller.u_max[1] = 0: allowed u_max > u_min" in n[col["reason"]]
+        assert r[col["reason"]].startswith("controller-")
+        assert "invalid u_max[1] = 0: allowed u_max > u_min" in r[col["reason"]]
+        assert r[col["reason"] + 1:] == n[col["reason"] + 1:]  # empty metrics, pass = 0
