@@ -13,6 +13,7 @@ import shutil
 import tempfile
 import zipfile
 from ctypes import byref, c_double, c_uint
+from pathlib import Path
 
 import numpy as np
 
@@ -100,8 +101,8 @@ class StratoFmus(WorkerPlugin):
 
     @classmethod
     def from_dir(cls, fmu_dir):
-        read = lambda n: open(os.path.join(fmu_dir, n), "rb").read()
-        return cls(read("StratoController.fmu"), read("StratoAirship.fmu"))
+        d = Path(fmu_dir)
+        return cls((d / "StratoController.fmu").read_bytes(), (d / "StratoAirship.fmu").read_bytes())
 
     def setup(self, worker=None):
         self.root = tempfile.mkdtemp(prefix="strato-fmus-")

@@ -13,14 +13,15 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 runs=$(sed -n 's/^runs = //p' "$cfg")
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+TIMEFORMAT='%R %U %S'
 for jobs in 1 2; do
   best=
   for _ in $(seq "$repeat"); do
     rm -rf "$out/n"
-    s=$(date +%s.%N); "$strato" campaign "$cfg" --out "$out/n" --jobs "$jobs" >/dev/null 2>&1; e=$(date +%s.%N)
-    best=$(python3 -c "t=$e-$s; b='$best'; print(min(t, float(b)) if b else t)")
+    t=$( { time "$strato" campaign "$cfg" --out "$out/n" --jobs "$jobs" >/dev/null 2>&1; } 2>&1 )
+    best=$(python3 -c "t='$t'.split(); b='$best'.split(); print(' '.join(t if not b or float(t[0]) < float(b[0]) else b))")
   done
-  python3 -c "print(f'native --jobs $jobs: $runs cases in {$best:.2f} s = {$runs/$best:.2f} cases/s')"
+  python3 -c "w, u, s = map(float, '$best'.split()); print(f'native --jobs $jobs: $runs cases in {w:.2f} s wall = {$runs/w:.2f} cases/s (CPU {u+s:.2f} s = {$runs/(u+s):.2f} cases per CPU-second)')"
 done
 if [ "${DASK:-1}" = 1 ]; then
   rm -rf "$out/d"
