@@ -50,7 +50,7 @@ impl strato_airship_config {
         }
     }
 
-    fn to_core(&self) -> Result<(Plant, PlantState, f64), Refusal> {
+    fn validated(&self) -> Result<(Plant, PlantState, f64), Refusal> {
         let disturbance = match self.disturbance {
             STRATO_DISTURBANCE_NONE => Disturbance::None,
             STRATO_DISTURBANCE_PAPER => {
@@ -114,7 +114,7 @@ pub unsafe extern "C" fn strato_airship_new(
     boundary! {
         let config = try_ref!(config);
         let out = try_out!(out);
-        match config.to_core() {
+        match config.validated() {
             Ok((plant, initial, max_step)) => {
                 let handle = Box::new(strato_airship { plant, initial, state: initial, max_step, last_error: None });
                 // SAFETY: out is non-NULL and writable by contract.

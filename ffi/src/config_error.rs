@@ -106,8 +106,7 @@ mod tests {
     #[test]
     fn message_matches_core_wording() {
         // C users and CLI users must read the same sentence for the same mistake.
-        let mut cfg = strato_core::ControllerConfig::default();
-        cfg.k2 = 2.5;
+        let cfg = strato_core::ControllerConfig { k2: 2.5, ..Default::default() };
         let core_err = cfg.validate().unwrap_err();
         let c = Refusal::from(core_err).to_c();
         assert_eq!(text(&c.message), core_err.to_string());

@@ -73,7 +73,7 @@ pub unsafe extern "C" fn strato_controller_new(
     boundary! {
         let config = try_ref!(config);
         let out = try_out!(out);
-        let built = config.to_core().and_then(|(cfg, reference, sample_time)| {
+        let built = config.validated().and_then(|(cfg, reference, sample_time)| {
             TrackingController::with_reference(&cfg, reference)
                 .map(|inner| (inner, sample_time))
                 .map_err(Refusal::from)

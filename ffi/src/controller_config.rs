@@ -135,7 +135,7 @@ impl strato_controller_config {
 
     /// The core configuration and reference, with the codes and the sample time checked. The
     /// gains themselves are validated by core when the controller is built.
-    pub(crate) fn to_core(&self) -> Result<(ControllerConfig, ReferenceSource, f64), Refusal> {
+    pub(crate) fn validated(&self) -> Result<(ControllerConfig, ReferenceSource, f64), Refusal> {
         let law = Law::from_code(self.law)
             .ok_or(Refusal::new("law", self.law as f64, "1 (STRATO_LAW_BNFTSMC) or 2 (STRATO_LAW_BSMC)"))?;
         let switching = Switching::from_code(self.switching)
@@ -214,7 +214,7 @@ mod tests {
     #[test]
     fn defaults_are_the_core_defaults() {
         // The C default must build exactly the controller the native simulation uses.
-        let (cfg, reference, dt) = strato_controller_config::spec_default().to_core().unwrap();
+        let (cfg, reference, dt) = strato_controller_config::spec_default().validated().unwrap();
         assert_eq!(cfg, ControllerConfig::default());
         assert_eq!(reference, ReferenceSource::Helix(Helix::default()));
         assert_eq!(dt, 1e-3);
@@ -224,19 +224,19 @@ mod tests {
     fn bad_codes_name_their_field() {
         let mut c = strato_controller_config::spec_default();
         c.law = 7;
-        assert_eq!(c.to_core().unwrap_err().field, "law");
+        assert_eq!(c.validated().unwrap_err().field, "law");
         let mut c = strato_controller_config::spec_default();
         c.switching = 0;
-        assert_eq!(c.to_core().unwrap_err().field, "switching");
+        assert_eq!(c.validated().unwrap_err().field, "switching");
         let mut c = strato_controller_config::spec_default();
         c.reference_source = 3;
-        assert_eq!(c.to_core().unwrap_err().field, "reference_source");
+        assert_eq!(c.validated().unwrap_err().field, "reference_source");
         let mut c = strato_controller_config::spec_default();
         c.sample_time = 0.0;
-        assert_eq!(c.to_core().unwrap_err().field, "sample_time");
+        assert_eq!(c.validated().unwrap_err().field, "sample_time");
         let mut c = strato_controller_config::spec_default();
         c.helix.omega = f64::NAN;
-        let e = c.to_core().unwrap_err();
+        let e = c.validated().unwrap_err();
         assert_eq!((e.section, e.field), (Some("helix"), "omega"));
     }
 }

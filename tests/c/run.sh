@@ -40,6 +40,13 @@ ldd "$out/closed_loop_static" | grep -q 'libstrato' && fail "closed_loop_static 
 
 "$out/header_cpp" && ok "C++17 program" || fail "C++17 program"
 
+# The example of ffi/README.md must stay a working program.
+python3 -c "
+import re,sys
+sys.stdout.write(re.search(r'\x60\x60\x60c\n(.*?)\x60\x60\x60', open('ffi/README.md').read(), re.S).group(1))" > "$out/readme_example.c"
+cc "${CFLAGS[@]}" "$out/readme_example.c" -o "$out/readme_example" -L"$release" -lstrato -Wl,-rpath,"$release"
+"$out/readme_example" && ok "ffi/README.md example" || fail "ffi/README.md example"
+
 # The native reference: the CLI's sampled simulation (same scenario, same 20 s).
 compare() { # name c_json native_json
   if python3 $here/compare_metrics.py "$2" "$3" --rel 1e-9; then ok "$1"; else fail "$1"; fi
