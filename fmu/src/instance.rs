@@ -176,20 +176,23 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetReal/Integer/Boolean: `write(i, value)` is called only when every value is known.
     pub fn get(&mut self, f: Function, kind: Kind, vrs: &[u32], mut write: impl FnMut(usize, Value)) -> fmi2Status {
-        for &vr in vrs {
-            if let Err(s) = self.lookup(f, kind, vr) {
-                return s;
-            }
-        }
-        // Compute first (an output may need the law), write only when all succeeded.
-        for pass in 0..2 {
+        // Values are computed into a stack buffer first (an output may need the law, which can
+        // fail) and written only when all succeeded; longer requests compute twice instead.
+        const BUFFERED: usize = 32;
+        let mut buffer = [Value::Real(0.0); BUFFERED];
+        let buffered = vrs.len() <= BUFFERED;
+        for pass in 0..if buffered { 1 } else { 2 } {
             for (i, &vr) in vrs.iter().enumerate() {
-                let role = self.table.get(kind, vr).expect("checked").role;
+                let role = match self.lookup(f, kind, vr) {
+                    Ok(v) => v.role,
+                    Err(s) => return s,
+                };
                 match self.model.get(role, self.time) {
+                    Ok(v) if buffered => buffer[i] = v,
                     Ok(v) if pass == 1 => write(i, v),
                     Ok(_) => {}
                     Err(e) => {
-                        let name = &self.table.get(kind, vr).expect("checked").name;
+                        let name = &self.table.get(kind, vr).expect("looked up").name;
                         let why = format!("cannot compute {name} at t = {} s: {e}", self.time);
                         return match e {
                             ModelError::Step(_) => self.discard(f, &why),
@@ -197,6 +200,11 @@ impl<M: Model> Instance<M> {
                         };
                     }
                 }
+            }
+        }
+        if buffered {
+            for (i, v) in buffer.iter().take(vrs.len()).enumerate() {
+                write(i, *v);
             }
         }
         OK
