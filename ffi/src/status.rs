@@ -75,6 +75,15 @@ mod tests {
     use core::ffi::CStr;
 
     #[test]
+    fn step_errors_map_to_their_status() {
+        // C callers branch on these values; each core refusal has its own.
+        assert_eq!(strato_status::from(StepError::NonFiniteInput { what: "y" }), strato_status::NonFiniteInput);
+        assert_eq!(strato_status::from(StepError::SingularAttitude { theta: 1.57 }), strato_status::SingularAttitude);
+        assert_eq!(strato_status::from(StepError::NonFiniteState), strato_status::Diverged);
+        assert_eq!(strato_status::from(StepError::InvalidStep { dt: 0.0 }), strato_status::InvalidStep);
+    }
+
+    #[test]
     fn every_status_has_its_own_message() {
         // A C caller prints strato_status_message(s) for any s it got back: each must say
         // something specific, and values outside the enum must not crash.

@@ -321,6 +321,12 @@ static void airship_refusals(void) {
     strato_airship_last_error(a, msg, sizeof msg);
     CHECK(strstr(msg, "non-finite") != NULL, "airship last_error says non-finite");
     EXPECT(strato_airship_set_extra_disturbance(a, u), STRATO_STATUS_NON_FINITE_INPUT);
+    /* A finite but absurd input blows the state up within the step (core reports the NaN
+     * attitude it reaches as singular): refused, and the state is kept. */
+    u[0] = u[1] = u[2] = 1e300;
+    CHECK(strato_airship_step(a, 0.0, u, 1e-3) != STRATO_STATUS_OK, "absurd input refused");
+    strato_airship_last_error(a, msg, sizeof msg);
+    CHECK(msg[0] != '\0', "absurd input: last_error explains");
     strato_airship_x1(a, x_after);
     strato_airship_nu(a, nu_after);
     CHECK(memcmp(x_before, x_after, sizeof x_after) == 0 && memcmp(nu_before, nu_after, sizeof nu_after) == 0,
