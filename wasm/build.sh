@@ -31,10 +31,14 @@ if [ ! -f wasm/www/node_modules/.package-lock.json ] || [ wasm/www/package-lock.
 fi
 
 echo "[wasm] cargo build --release --target wasm32-unknown-unknown -p strato-wasm"
-# One codegen unit and LTO for this build only (env, so the shared release profile is untouched):
-# core's step inlines into the exported loop, which is most of the wasm speed.
+# For this build only (env and --config, so the shared release profile is untouched): one codegen
+# unit and LTO for speed; the JSON boundary (serde, and this crate, where serde's generic code is
+# instantiated) optimized for size, which keeps the .wasm well inside its 150 KB gzip budget while
+# core's step keeps opt-level 3.
+size_opt=()
+for p in serde serde_core serde_json strato-wasm; do size_opt+=(--config "profile.release.package.$p.opt-level=\"z\""); done
 CARGO_PROFILE_RELEASE_LTO=true CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \
-  cargo build --release --target wasm32-unknown-unknown -p strato-wasm
+  cargo build --release --target wasm32-unknown-unknown -p strato-wasm "${size_opt[@]}"
 raw="$target_dir/wasm32-unknown-unknown/release/strato_wasm.wasm"
 
 echo "[wasm] wasm-bindgen --target web -> wasm/pkg"

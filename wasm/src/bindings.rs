@@ -45,7 +45,9 @@ fn json_text(value: &JsValue, what: &str) -> Result<String, JsError> {
             return Ok(String::from(text));
         }
     }
-    Err(JsError::new(&format!("{what}: expected a JSON string or a plain object")))
+    Err(JsError::new(&format!(
+        "{what}: expected a JSON string or a plain object"
+    )))
 }
 
 fn parse(text: &str) -> JsValue {
@@ -67,7 +69,9 @@ pub struct WasmSimulation {
 impl WasmSimulation {
     /// Builds the scenario (JSON string or object; omitted keys = the paper's scenario).
     #[wasm_bindgen(constructor)]
-    pub fn new(#[wasm_bindgen(unchecked_param_type = "ScenarioInput")] scenario: JsValue) -> Result<WasmSimulation, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] scenario: JsValue,
+    ) -> Result<WasmSimulation, JsError> {
         let text = json_text(&scenario, "scenario")?;
         let live = LiveSimulation::from_json(&text).map_err(|e| JsError::new(&e))?;
         Ok(WasmSimulation { live })
@@ -76,14 +80,20 @@ impl WasmSimulation {
     /// Advances up to `n` steps and returns their samples (every `every`-th from t = 0, default
     /// all) as one Float64Array of 79 values per sample (`columns()`). Empty once finished.
     pub fn run(&mut self, n: u32, every: Option<u32>) -> Result<Float64Array, JsError> {
-        let batch = self.live.run(u64::from(n), u64::from(every.unwrap_or(1))).map_err(|e| JsError::new(&e))?;
+        let batch = self
+            .live
+            .run(u64::from(n), u64::from(every.unwrap_or(1)))
+            .map_err(|e| JsError::new(&e))?;
         Ok(Float64Array::from(batch))
     }
 
     /// Advances up to `n` steps keeping no samples; returns the steps taken.
     pub fn advance(&mut self, n: u32) -> Result<u32, JsError> {
         // At most n <= u32::MAX steps are taken, so the count fits.
-        self.live.advance(u64::from(n)).map(|k| k as u32).map_err(|e| JsError::new(&e))
+        self.live
+            .advance(u64::from(n))
+            .map(|k| k as u32)
+            .map_err(|e| JsError::new(&e))
     }
 
     /// The metrics so far (`strato simulate --json` keys), the current state as the final one.
@@ -103,14 +113,20 @@ impl WasmSimulation {
     }
 
     /// Merges a patch of scenario keys (e.g. `{duration: 60, controller: {k2: 1.1}}`); restarts.
-    pub fn patch(&mut self, #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] patch: JsValue) -> Result<(), JsError> {
+    pub fn patch(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] patch: JsValue,
+    ) -> Result<(), JsError> {
         let text = json_text(&patch, "patch")?;
         js(self.live.patch(&text))
     }
 
     /// Merges controller keys (`{k1, k2, l, h, r1: [..6], ...}`); restarts.
     #[wasm_bindgen(js_name = setGains)]
-    pub fn set_gains(&mut self, #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] gains: JsValue) -> Result<(), JsError> {
+    pub fn set_gains(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] gains: JsValue,
+    ) -> Result<(), JsError> {
         let text = json_text(&gains, "gains")?;
         js(self.live.set_gains(&text))
     }

@@ -7,7 +7,9 @@
 //! scenario any more, and its metrics could not be compared with the CLI's).
 use crate::scenario_json::{patched, scenario_from_json};
 use serde::de::DeserializeOwned;
-use strato_core::{Disturbance, Metrics, Preset, Reference, Sample, Saturation, Scenario, Simulation};
+use strato_core::{
+    Disturbance, Metrics, Preset, Reference, Sample, Saturation, Scenario, Simulation,
+};
 
 /// Values per sample in a batch.
 pub const COLUMNS: usize = Sample::COLUMNS.len();
@@ -25,7 +27,11 @@ impl LiveSimulation {
     /// Validates the scenario and starts it at t = 0.
     pub fn new(scenario: &Scenario) -> Result<Self, String> {
         let simulation = Simulation::new(scenario).map_err(|e| e.to_string())?;
-        Ok(Self { base: *scenario, simulation, batch: Vec::new() })
+        Ok(Self {
+            base: *scenario,
+            simulation,
+            batch: Vec::new(),
+        })
     }
 
     /// From a JSON scenario with the TOML file's keys (`{}` = the paper's scenario).
@@ -53,10 +59,12 @@ impl LiveSimulation {
         let kept = n.min(remaining).div_ceil(every) as usize + 1;
         self.batch.clear();
         // Grow once per batch, never inside the step loop.
-        self.batch.reserve(kept.saturating_mul(COLUMNS).min(1 << 24));
+        self.batch
+            .reserve(kept.saturating_mul(COLUMNS).min(1 << 24));
         let batch = &mut self.batch;
         self.simulation
             .run_steps(n, |s| {
+                #[allow(clippy::manual_is_multiple_of)] // is_multiple_of is newer than the MSRV
                 if k % every == 0 {
                     batch.extend_from_slice(&s.values());
                 }
@@ -68,7 +76,9 @@ impl LiveSimulation {
 
     /// Advances up to `n` steps without keeping samples; returns the steps taken.
     pub fn advance(&mut self, n: u64) -> Result<u64, String> {
-        self.simulation.run_steps(n, |_| {}).map_err(|e| e.to_string())
+        self.simulation
+            .run_steps(n, |_| {})
+            .map_err(|e| e.to_string())
     }
 
     /// The metrics so far (the current state as the final one), as `strato simulate --json`.
@@ -145,16 +155,24 @@ impl LiveSimulation {
     pub fn set_disturbance_scale(&mut self, scale: f64) -> Result<(), String> {
         let mut s = *self.scenario();
         let frequency_scale = match s.disturbance {
-            Disturbance::Paper { frequency_scale, .. } => frequency_scale,
+            Disturbance::Paper {
+                frequency_scale, ..
+            } => frequency_scale,
             _ => 1.0,
         };
-        s.disturbance = Disturbance::Paper { scale, frequency_scale };
+        s.disturbance = Disturbance::Paper {
+            scale,
+            frequency_scale,
+        };
         self.set_scenario(&s)
     }
 
     /// Actuator limits as a factor of the limits of the scenario given at construction.
     pub fn set_limit_scale(&mut self, k: f64) -> Result<(), String> {
-        let base = Saturation { u_max: self.base.controller.u_max, u_min: self.base.controller.u_min };
+        let base = Saturation {
+            u_max: self.base.controller.u_max,
+            u_min: self.base.controller.u_min,
+        };
         let scaled = base.scaled(k);
         let mut s = *self.scenario();
         s.controller.u_max = scaled.u_max;
@@ -189,16 +207,22 @@ mod tests {
     use strato_core::{Law, Measurement};
 
     fn short() -> Scenario {
-        Scenario { duration: 2.0, ..Scenario::default() }
+        Scenario {
+            duration: 2.0,
+            ..Scenario::default()
+        }
     }
 
     #[test]
     fn metrics_equal_core_bit_for_bit() {
         // The wrapper adds nothing to the loop: its metrics are core's, exactly.
         for measurement in [Measurement::Continuous, Measurement::Sampled] {
-            let s = Scenario { measurement, ..short() };
+            let s = Scenario {
+                measurement,
+                ..short()
+            };
             let mut live = LiveSimulation::new(&s).unwrap();
-            while live.run(333, 7).unwrap().len() > 0 {}
+            while !live.run(333, 7).unwrap().is_empty() {}
             let mut sim = Simulation::new(&s).unwrap();
             let m = sim.run(|_| {}).unwrap();
             assert_eq!(live.metrics(), m);
@@ -248,45 +272,94 @@ mod tests {
         live.advance(100).unwrap();
         live.set_law("bsmc").unwrap();
         assert_eq!(live.scenario().controller.law, Law::Bsmc);
-        assert_eq!(live.simulation().step_index(), 0, "a setter restarts the run");
+        assert_eq!(
+            live.simulation().step_index(),
+            0,
+            "a setter restarts the run"
+        );
         live.set_measurement("sampled").unwrap();
         live.set_dt(0.01).unwrap();
         live.set_preset("haa230").unwrap();
         live.set_disturbance_scale(3.0).unwrap();
         live.set_limit_scale(0.5).unwrap();
-        live.set_gains(r#"{"k1": 1.3, "eta": [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]}"#).unwrap();
+        live.set_gains(r#"{"k1": 1.3, "eta": [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]}"#)
+            .unwrap();
         let s = *live.scenario();
         assert_eq!(s.measurement, Measurement::Sampled);
         assert_eq!(s.dt, 0.01);
         assert_eq!(s.model, Preset::Haa230.params());
-        assert_eq!(s.disturbance, Disturbance::Paper { scale: 3.0, frequency_scale: 1.0 });
-        assert_eq!(s.controller.u_max[0], 0.5 * Scenario::default().controller.u_max[0]);
-        assert_eq!(s.controller.u_min[5], 0.5 * Scenario::default().controller.u_min[5]);
+        assert_eq!(
+            s.disturbance,
+            Disturbance::Paper {
+                scale: 3.0,
+                frequency_scale: 1.0
+            }
+        );
+        assert_eq!(
+            s.controller.u_max[0],
+            0.5 * Scenario::default().controller.u_max[0]
+        );
+        assert_eq!(
+            s.controller.u_min[5],
+            0.5 * Scenario::default().controller.u_min[5]
+        );
         assert_eq!((s.controller.k1, s.controller.eta[3]), (1.3, 0.1));
         // The limit scale is relative to the original limits, not compounding.
         live.set_limit_scale(0.5).unwrap();
-        assert_eq!(live.scenario().controller.u_max[0], 0.5 * Scenario::default().controller.u_max[0]);
+        assert_eq!(
+            live.scenario().controller.u_max[0],
+            0.5 * Scenario::default().controller.u_max[0]
+        );
     }
 
     #[test]
     fn refused_values_name_field_value_range_and_change_nothing() {
         let mut live = LiveSimulation::new(&short()).unwrap();
         live.advance(50).unwrap();
-        let before = (*live.scenario(), live.simulation().step_index(), live.metrics());
+        let before = (
+            *live.scenario(),
+            live.simulation().step_index(),
+            live.metrics(),
+        );
         for (result, want) in [
-            (live.set_gains(r#"{"k2": 2.5}"#), "k2 = 2.5: allowed 1 < k2 < 2"),
+            (
+                live.set_gains(r#"{"k2": 2.5}"#),
+                "k2 = 2.5: allowed 1 < k2 < 2",
+            ),
             (live.set_dt(0.0), "dt = 0: allowed 0 < dt <= 1 s"),
-            (live.set_limit_scale(0.0), "u_max[1] = 0: allowed u_max > u_min"),
+            (
+                live.set_limit_scale(0.0),
+                "u_max[1] = 0: allowed u_max > u_min",
+            ),
             (live.set_duration(f64::NAN), "duration = NaN"),
         ] {
             let e = result.unwrap_err();
-            assert!(e.starts_with("invalid ") && e.contains(want), "{e} should name {want}");
+            assert!(
+                e.starts_with("invalid ") && e.contains(want),
+                "{e} should name {want}"
+            );
         }
         assert!(live.set_law("pid").unwrap_err().contains("`bnftsmc`"));
-        assert!(live.set_preset("zeppelin").unwrap_err().contains("`haa230`"));
-        assert!(live.set_measurement("often").unwrap_err().contains("`sampled`"));
-        assert!(live.set_gains(r#"{"kk": 1}"#).unwrap_err().contains("unknown field `kk`"));
-        assert_eq!((*live.scenario(), live.simulation().step_index(), live.metrics()), before);
+        assert!(live
+            .set_preset("zeppelin")
+            .unwrap_err()
+            .contains("`haa230`"));
+        assert!(live
+            .set_measurement("often")
+            .unwrap_err()
+            .contains("`sampled`"));
+        assert!(live
+            .set_gains(r#"{"kk": 1}"#)
+            .unwrap_err()
+            .contains("unknown field `kk`"));
+        assert_eq!(
+            (
+                *live.scenario(),
+                live.simulation().step_index(),
+                live.metrics()
+            ),
+            before
+        );
     }
 
     #[test]

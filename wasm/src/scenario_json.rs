@@ -22,7 +22,9 @@ pub fn scenario_to_value(scenario: &Scenario) -> Value {
 pub fn patched(scenario: &Scenario, patch: &str) -> Result<Scenario, String> {
     let patch: Value = serde_json::from_str(patch).map_err(|e| format!("patch: {e}"))?;
     if !patch.is_object() {
-        return Err(format!("patch: expected an object of scenario keys, got {patch}"));
+        return Err(format!(
+            "patch: expected an object of scenario keys, got {patch}"
+        ));
     }
     let mut merged = scenario_to_value(scenario);
     merge(&mut merged, patch);
@@ -35,7 +37,9 @@ fn merge(into: &mut Value, patch: Value) {
     match (into, patch) {
         // A tagged object of another kind (e.g. disturbance "paper" -> "none") has other keys:
         // it replaces the old one instead of inheriting its fields.
-        (Value::Object(a), Value::Object(b)) if b.get("kind").is_some_and(|k| a.get("kind") != Some(k)) => {
+        (Value::Object(a), Value::Object(b))
+            if b.get("kind").is_some_and(|k| a.get("kind") != Some(k)) =>
+        {
             *a = b;
         }
         (Value::Object(a), Value::Object(b)) => {
@@ -72,11 +76,24 @@ mod tests {
     #[test]
     fn patch_merges_nested_keys_only() {
         let s = Scenario::default();
-        let p = patched(&s, r#"{"duration": 60, "controller": {"k2": 1.1}, "disturbance": {"scale": 2}}"#).unwrap();
+        let p = patched(
+            &s,
+            r#"{"duration": 60, "controller": {"k2": 1.1}, "disturbance": {"scale": 2}}"#,
+        )
+        .unwrap();
         assert_eq!(p.duration, 60.0);
         assert_eq!(p.controller.k2, 1.1);
-        assert_eq!(p.controller.k1, s.controller.k1, "untouched keys keep their values");
-        assert_eq!(p.disturbance, strato_core::Disturbance::Paper { scale: 2.0, frequency_scale: 1.0 });
+        assert_eq!(
+            p.controller.k1, s.controller.k1,
+            "untouched keys keep their values"
+        );
+        assert_eq!(
+            p.disturbance,
+            strato_core::Disturbance::Paper {
+                scale: 2.0,
+                frequency_scale: 1.0
+            }
+        );
         assert_eq!(s, Scenario::default(), "the input is not modified");
     }
 
@@ -85,7 +102,11 @@ mod tests {
         let e = patched(&Scenario::default(), r#"{"controller": {"k2": 2.5}}"#).unwrap_err();
         let mut bad = Scenario::default();
         bad.controller.k2 = 2.5;
-        assert_eq!(e, bad.validate().unwrap_err().to_string(), "exactly core's words");
+        assert_eq!(
+            e,
+            bad.validate().unwrap_err().to_string(),
+            "exactly core's words"
+        );
         assert!(e.contains("k2 = 2.5: allowed 1 < k2 < 2"), "{e}");
         let e = scenario_from_json(r#"{"dt": 0}"#).unwrap_err();
         assert!(e.contains("dt") && e.contains("0 < dt <= 1 s"), "{e}");
@@ -97,14 +118,24 @@ mod tests {
         assert_eq!(p.disturbance, strato_core::Disturbance::None);
         let json = r#"{"disturbance": {"kind": "paper", "scale": 0.5}}"#;
         let p = patched(&p, json).unwrap();
-        assert_eq!(p.disturbance, strato_core::Disturbance::Paper { scale: 0.5, frequency_scale: 1.0 });
+        assert_eq!(
+            p.disturbance,
+            strato_core::Disturbance::Paper {
+                scale: 0.5,
+                frequency_scale: 1.0
+            }
+        );
     }
 
     #[test]
     fn unknown_keys_and_malformed_json_are_refused() {
         let e = scenario_from_json(r#"{"controler": {}}"#).unwrap_err();
         assert!(e.contains("unknown field `controler`"), "{e}");
-        assert!(scenario_from_json("{").unwrap_err().starts_with("scenario:"));
-        assert!(patched(&Scenario::default(), "[1]").unwrap_err().contains("expected an object"));
+        assert!(scenario_from_json("{")
+            .unwrap_err()
+            .starts_with("scenario:"));
+        assert!(patched(&Scenario::default(), "[1]")
+            .unwrap_err()
+            .contains("expected an object"));
     }
 }
