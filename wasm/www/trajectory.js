@@ -71,7 +71,11 @@ export class TrajectoryView {
       this.scene.add(marker);
     }
     const span = Math.max(...hi.map((h, k) => h - lo[k]), 50);
-    this.camera.position.set(span * 0.9, span * 0.7, span * 1.1);
+    // A horizontal grid under the path for depth, and the camera looking at the path from above-side.
+    const grid = new THREE.GridHelper(span * 1.4, 14, 0xc8ccd8, 0xdde0ea);
+    grid.position.y = -(hi[2] - lo[2]) / 2 - span * 0.05;
+    this.scene.add(grid);
+    this.camera.position.set(span * 0.35, span * 0.45, span * 0.75);
     this.controls.target.set(0, 0, 0);
     this.controls.update();
   }
