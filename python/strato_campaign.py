@@ -32,6 +32,7 @@ import strato_case  # noqa: E402  (after the path: the helpers live next to this
 WORKER_MODULES = ("rust_format.py", "strato_metrics.py", "strato_case.py")
 DEFAULT_STRATO = ROOT / "target" / "release" / "strato"
 DEFAULT_FMU_DIR = ROOT / "target" / "fmu"
+CONNECT_TIMEOUT = "10s"
 
 
 class CampaignError(Exception):
@@ -110,7 +111,10 @@ def start_client(scheduler=None, workers=2):
     """A client of the cluster at `scheduler`, or of a new LocalCluster of `workers` processes."""
     from distributed import Client, LocalCluster
     if scheduler:
-        return Client(scheduler), None
+        try:
+            return Client(scheduler, timeout=CONNECT_TIMEOUT), None
+        except (OSError, TimeoutError, ValueError) as e:
+            raise CampaignError(f"cannot reach the Dask scheduler at {scheduler}: {e}")
     # One thread per worker: the per-step loop holds the GIL between FMI calls.
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=40)

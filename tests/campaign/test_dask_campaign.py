@@ -168,6 +168,10 @@ def test_the_command_line(twenty, tmp_path):
     assert p.returncode == 2 and "nope.toml" in p.stderr and "Traceback" not in p.stderr
     p = subprocess.run([py, script, str(HERE / "mismatch.toml"), "--workers", "0"], capture_output=True, text=True, env=env)
     assert p.returncode == 2 and "invalid --workers 0: allowed >= 1" in p.stderr
+    p = subprocess.run([py, script, str(HERE / "mismatch.toml"), "--runs", "1", "--out", str(tmp_path / "y"),
+                        "--scheduler", "nonsense://host"], capture_output=True, text=True, env=env)
+    assert p.returncode == 2 and "cannot reach the Dask scheduler at nonsense://host" in p.stderr
+    assert "Traceback" not in p.stderr
 
 
 @pytest.mark.parametrize("x, text", [
