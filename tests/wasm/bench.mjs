@@ -64,7 +64,7 @@ const pageFactor = 200 / ((Date.now() - t0) / 1000);
 await context.close();
 server.kill();
 
-console.log(`machine: ${os.cpus().length} x ${os.cpus()[0].model}; chromium ${execFileSync('/usr/bin/chromium', ['--version']).toString().trim()}`);
+console.log(`machine: ${os.cpus().length} x ${os.cpus()[0].model}, load average ${os.loadavg()[0].toFixed(1)}; chromium ${execFileSync('/usr/bin/chromium', ['--version']).toString().trim()}`);
 console.log('| 200 s paper run (200 000 steps) | native (strato simulate) | wasm in Chromium | wasm / native |');
 console.log('|---|---|---|---|');
 for (const { m, nat, wasm } of rows)

@@ -18,19 +18,21 @@ fi
 ./wasm/build.sh
 cargo build --release -p strato-cli
 
-out="${CARGO_TARGET_DIR:-$root/target}/wasm-test"
+target_dir="${CARGO_TARGET_DIR:-$root/target}"
+strato="$target_dir/release/strato"
+out="$target_dir/wasm-test"
 mkdir -p "$out"
 for law in bnftsmc bsmc; do
   for m in continuous sampled; do
     # stderr carries the CLI's sampled-mode bias warning, not part of the JSON.
-    target/release/strato simulate --duration 60 --json --law "$law" --measurement "$m" \
+    "$strato" simulate --duration 60 --json --law "$law" --measurement "$m" \
       >"$out/cli-$law-$m.json" 2>"$out/cli-$law-$m.stderr"
   done
 done
 # A lower sample rate (200 Hz) for the page's rate control: the sampled observer's bias grows.
-target/release/strato simulate --duration 60 --json --measurement sampled --dt 0.005 \
+"$strato" simulate --duration 60 --json --measurement sampled --dt 0.005 \
   >"$out/cli-bnftsmc-sampled-200hz.json" 2>"$out/cli-bnftsmc-sampled-200hz.stderr"
-target/release/strato simulate --duration 60 --json --law bsmc --measurement sampled --dt 0.005 \
+"$strato" simulate --duration 60 --json --law bsmc --measurement sampled --dt 0.005 \
   >"$out/cli-bsmc-sampled-200hz.json" 2>"$out/cli-bsmc-sampled-200hz.stderr"
 
 export STRATO_ROOT="$root" STRATO_WASM_TEST_OUT="$out"
