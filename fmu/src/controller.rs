@@ -437,11 +437,14 @@ impl Model for ControllerModel {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<Option<String>, ModelError> {
-        let out = *self.ensure_output(t)?;
-        let c = self.controller.as_mut().expect("ensure_output built it");
+        self.ensure_output(t)?;
+        let (Some(out), Some(c)) = (self.output.as_ref(), self.controller.as_mut()) else {
+            unreachable!("ensure_output built both")
+        };
         let max_step = c.config().max_step;
-        c.advance(&out, h, max_step)?;
+        c.advance(out, h, max_step)?;
         self.output = None;
+        let c = self.controller.as_ref().expect("still there");
         let obs = c.observer();
         if !self.warned && obs.sample_time_too_long(h) {
             self.warned = true;

@@ -7,7 +7,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
 export CARGO_TERM_COLOR=never
 
-tests/setup/apt.sh libclang-dev binutils gcc libc6-dev
+tests/setup/apt.sh libclang-dev binutils gcc libc6-dev valgrind
 bash tests/setup/python.sh
 
 echo "[fmu] build strato (the native reference) and package the FMUs"
@@ -23,5 +23,10 @@ export STRATO_FMU_DIR="$root/target/fmu"
 export CARGO_TARGET_DIR="$root/target/fmu-import"
 cargo test --release --manifest-path tests/fmu/import/Cargo.toml
 
+echo "[fmu] the same run under valgrind memcheck: no invalid access, no definite leak"
+test_bin=$(ls -t "$CARGO_TARGET_DIR"/release/deps/controller_fmu-* | grep -v '\.d$' | head -1)
+valgrind -q --error-exitcode=9 --leak-check=full --show-leak-kinds=definite --errors-for-leak-kinds=definite "$test_bin"
+
 echo "[fmu] benchmark: the FMI layer's cost per controller step"
-cargo run -q --release --manifest-path tests/fmu/import/Cargo.toml -- 100000
+cargo run -q --release --manifest-path tests/fmu/import/Cargo.toml -- 20000 15
+bash tests/fmu/bench_instructions.sh "$CARGO_TARGET_DIR/release/strato-fmu-import"

@@ -11,13 +11,52 @@ fn per_step(n: usize, start: Instant) -> f64 {
     start.elapsed().as_secs_f64() * 1e9 / n as f64
 }
 
+/// `only KIND N`: runs one kind alone (fmu-step, core-step, fmu-sample, core-sample) so that an
+/// outside counter (`perf stat -e instructions:u`) measures it independently of machine load.
+fn only(kind: &str, n: usize) {
+    let h = 1e-3;
+    let mut acc = 0.0;
+    let mut t = 0.0;
+    let mut u = [0.0; 6];
+    let y = measurement(0);
+    match kind {
+        "fmu-step" | "fmu-sample" => {
+            let mut fmu = controller(false);
+            fmu.instance.set_real(&fmu.y, &y).unwrap();
+            for k in 0..n {
+                if kind == "fmu-step" {
+                    fmu.instance.do_step(t, h, true).unwrap();
+                } else {
+                    fmu.sample(t, &measurement(k), h, &mut u);
+                }
+                t += h;
+            }
+        }
+        _ => {
+            let mut core = TrackingController::new(&ControllerConfig::default()).unwrap();
+            for k in 0..n {
+                let yk = if kind == "core-step" { y } else { measurement(k) };
+                acc += core.step(t, &Vector6::from_row_slice(&yk), h).unwrap().u[0];
+                t += h;
+            }
+        }
+    }
+    std::hint::black_box((acc, u));
+}
+
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(200_000);
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("only") {
+        return only(&args[2], args[3].parse().expect("N"));
+    }
+    // Short blocks, many rounds, minimum per kind: robust against other load on the machine.
+    let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(20_000);
+    let rounds: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(15);
     let h = 1e-3;
     let y = measurement(0);
     let ys: Vec<[f64; 6]> = (0..n).map(measurement).collect();
     let (mut step, mut core_step, mut sample, mut core_sample) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX);
-    for _round in 0..5 {
+    for _round in 0..rounds {
         // doStep alone, y held (the law runs inside doStep).
         let mut fmu = controller(false);
         fmu.instance.set_real(&fmu.y, &y).unwrap();
@@ -56,7 +95,7 @@ fn main() {
         core_sample = core_sample.min(per_step(n, s));
         std::hint::black_box(acc);
     }
-    println!("controller at H = 1 ms, {n} steps, best of 5:");
+    println!("controller at H = 1 ms, best of {rounds} rounds of {n} steps:");
     println!(
         "  fmi2DoStep {step:.0} ns vs TrackingController::step {core_step:.0} ns: ratio {:.3} (FMI layer {:+.1} %)",
         step / core_step,
