@@ -27,6 +27,9 @@ echo "[fmu] the same run under valgrind memcheck: no invalid access, no definite
 test_bin=$(ls -t "$CARGO_TARGET_DIR"/release/deps/controller_fmu-* | grep -v '\.d$' | head -1)
 valgrind -q --error-exitcode=9 --leak-check=full --show-leak-kinds=definite --errors-for-leak-kinds=definite "$test_bin"
 
+echo "[fmu] no heap allocation per step"
+bash tests/fmu/no_allocation_per_step.sh "$CARGO_TARGET_DIR/release/strato-fmu-import"
+
 echo "[fmu] benchmark: the FMI layer's cost per controller step"
 cargo run -q --release --manifest-path tests/fmu/import/Cargo.toml -- 20000 15
 bash tests/fmu/bench_instructions.sh "$CARGO_TARGET_DIR/release/strato-fmu-import"
