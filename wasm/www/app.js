@@ -12,7 +12,9 @@ import { MetricsTable } from './metrics-table.js';
 const LAWS = ['bnftsmc', 'bsmc'];
 const REQUEST_STEPS = 4000; // steps per worker request, about 20 ms of compute
 const IN_FLIGHT = 2; // requests queued per worker, so that it never waits for the page
-const REDRAW_MS = 100; // plots, table and 3-D view redraw at 10 Hz
+const REDRAW_MS = 100; // plots, table and 3-D view redraw at 10 Hz at most ...
+const DRAW_SHARE = 0.1; // ... and spend at most a tenth of the time drawing: the cores are for the laws
+const MAX_SPEED_REDRAW_MS = 500; // at "max" speed, 2 Hz: painting (canvas, software WebGL) competes with the laws
 const PLOT_INTERVAL = 0.05; // simulated seconds between plotted samples
 const MAX_LAG_S = 0.25; // a law that falls behind the chosen speed does not build a backlog
 
@@ -31,6 +33,7 @@ const app = {
   totalSteps: 0,
   lastFrame: null,
   lastDraw: 0,
+  redrawMs: REDRAW_MS,
   rate: { simSeconds: 0, wallSeconds: 0, factor: 0, lastTime: 0 },
   waiters: [],
 };
@@ -179,10 +182,11 @@ function frame(now) {
     app.rate.factor = app.rate.simSeconds / app.rate.wallSeconds;
     app.rate.simSeconds = app.rate.wallSeconds = 0;
   }
-  // Everything, the software-rendered 3-D view too, redraws at 10 Hz: the cores are for the laws.
-  if (now - app.lastDraw >= REDRAW_MS) {
+  if (now - app.lastDraw >= (speed === 'max' ? MAX_SPEED_REDRAW_MS : app.redrawMs)) {
     app.lastDraw = now;
+    const t0 = performance.now();
     draw();
+    app.redrawMs = Math.max(REDRAW_MS, (performance.now() - t0) / DRAW_SHARE);
   }
 }
 
