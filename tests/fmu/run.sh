@@ -21,6 +21,7 @@ echo "[fmu] pytest (fmpy)"
 echo "[fmu] rust-fmi importer: the packaged controller, 1 s against strato-core"
 export STRATO_FMU_DIR="$root/target/fmu"
 export CARGO_TARGET_DIR="$root/target/fmu-import"
+cargo build --release --manifest-path tests/fmu/import/Cargo.toml
 cargo test --release --manifest-path tests/fmu/import/Cargo.toml
 
 echo "[fmu] the same run under valgrind memcheck: no invalid access, no definite leak"
