@@ -15,6 +15,7 @@ target_dir="${CARGO_TARGET_DIR:-$root/target}"
 version="$(sed -n 's/^wasm-bindgen = "=\([0-9.]*\)".*/\1/p' wasm/Cargo.toml)"
 [ -n "$version" ] || { echo "build.sh: no pinned wasm-bindgen = \"=x.y.z\" in wasm/Cargo.toml" >&2; exit 1; }
 
+command -v npm >/dev/null || { echo "build.sh: needs node and npm (e.g. apt-get install nodejs npm)" >&2; exit 1; }
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   echo "[wasm] rustup target add wasm32-unknown-unknown"
   rustup target add wasm32-unknown-unknown

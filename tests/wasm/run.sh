@@ -12,6 +12,8 @@ cd "$root"
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 
 tests/setup/apt.sh chromium
+# node and npm come with the machine image; Debian's packages are the fallback.
+command -v npm >/dev/null || tests/setup/apt.sh nodejs npm
 if [ ! -f tests/wasm/node_modules/.package-lock.json ] || [ tests/wasm/package-lock.json -nt tests/wasm/node_modules/.package-lock.json ]; then
   (cd tests/wasm && npm ci --no-audit --no-fund --loglevel=error)
 fi
