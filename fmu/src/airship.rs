@@ -233,6 +233,14 @@ impl Model for AirshipModel {
     }
 }
 
+impl crate::description::Feedthrough for AirshipModel {
+    /// Every output is state: u and d act only through the step.
+    fn dependencies(_output: &str) -> Vec<String> {
+        Vec::new()
+    }
+}
+
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,12 +265,5 @@ mod tests {
         m.set(Role::Initial(4), Value::Real(std::f64::consts::FRAC_PI_2));
         let e = m.initialize(0.0).unwrap_err();
         assert!(e.to_string().contains("theta0"), "{e}");
-    }
-}
-
-impl crate::description::Feedthrough for AirshipModel {
-    /// Every output is state: u and d act only through the step.
-    fn dependencies(_output: &str) -> Vec<String> {
-        Vec::new()
     }
 }

@@ -23,8 +23,24 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "panic".into())
 }
 
-/// Runs `$body` with `$i: &mut Instance<M>` after checking the instance pointer, inside
-/// catch_unwind. A NULL or dead instance gets fmi2Error (there is no logger to tell).
+/// The panic guard around every entry point: runs `$body` inside catch_unwind; a panic yields
+/// `$on_panic` with `$why` bound to the panic message. Nothing ever unwinds into the importer.
+macro_rules! panic_guard {
+    ($body:block, |$why:ident| $on_panic:expr) => {
+        match catch_unwind(AssertUnwindSafe(|| $body)) {
+            Ok(value) => value,
+            Err(payload) => {
+                let $why = panic_text(&*payload);
+                $on_panic
+            }
+        }
+    };
+}
+
+/// An entry point on an instance: checks the instance pointer and the call's legality in the
+/// current state, then runs `$body` with `$i: &mut Instance<M>` inside [`panic_guard!`]; a panic
+/// makes the instance Fatal with a logged message. A NULL or dead instance gets fmi2Error (there
+/// is no logger to tell).
 macro_rules! guarded {
     ($c:expr, $m:ty, $f:expr, |$i:ident| $body:expr) => {{
         let ptr = $c as *mut Instance<$m>;
@@ -33,16 +49,16 @@ macro_rules! guarded {
         if ptr.is_null() || !unsafe { &*ptr }.is_live() {
             return ERROR;
         }
-        match catch_unwind(AssertUnwindSafe(|| {
-            let $i: &mut Instance<$m> = unsafe { &mut *ptr };
-            if let Err(s) = $i.enter($f) {
-                return s;
-            }
-            $body
-        })) {
-            Ok(status) => status,
-            Err(p) => unsafe { &mut *ptr }.panicked($f, &panic_text(&*p)),
-        }
+        panic_guard!(
+            {
+                let $i: &mut Instance<$m> = unsafe { &mut *ptr };
+                match $i.enter($f) {
+                    Err(s) => s,
+                    Ok(()) => (|| $body)(),
+                }
+            },
+            |why| unsafe { &mut *ptr }.panicked($f, &why)
+        )
     }};
 }
 
@@ -90,7 +106,7 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    let r = catch_unwind(AssertUnwindSafe(|| {
+    panic_guard!({
         if functions.is_null() {
             return std::ptr::null_mut();
         }
@@ -100,7 +116,8 @@ pub unsafe fn instantiate<M: Model>(
             return std::ptr::null_mut();
         }
         let refuse = |why: &str| {
-            send(cb.logger, cb.componentEnvironment, name, fmi2Status_fmi2Error, Category::StatusError, &format!("fmi2Instantiate: {why}"));
+            // SAFETY: the importer's logger; `name` is NULL or its C string.
+            unsafe { send(cb.logger, cb.componentEnvironment, name, fmi2Status_fmi2Error, Category::StatusError, &format!("fmi2Instantiate: {why}")) };
             std::ptr::null_mut()
         };
         if name.is_null() {
@@ -127,8 +144,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         instance.logger.event(&format!("instantiated {} {:?}", M::IDENTIFIER, name_c));
         Box::into_raw(Box::new(instance)) as fmi2Component
-    }));
-    r.unwrap_or(std::ptr::null_mut())
+    }, |_why| std::ptr::null_mut())
 }
 
 /// fmi2FreeInstance.
@@ -140,13 +156,13 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     if ptr.is_null() || !unsafe { &*ptr }.is_live() {
         return;
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    panic_guard!({
         // SAFETY: live instance created by Box::into_raw in instantiate.
         let mut b = unsafe { Box::from_raw(ptr) };
         b.logger.event("instance freed");
         b.kill();
         drop(b);
-    }));
+    }, |_why| ())
 }
 
 /// fmi2SetDebugLogging.

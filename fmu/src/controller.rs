@@ -504,6 +504,23 @@ impl Model for ControllerModel {
     }
 }
 
+impl crate::description::Feedthrough for ControllerModel {
+    /// u and err are computed from y (and ref) at the same communication point; est is state.
+    fn dependencies(output: &str) -> Vec<String> {
+        if output.starts_with("u.") || output.starts_with("err.") {
+            Self::table()
+                .rows()
+                .iter()
+                .filter(|v| v.causality == C::Input)
+                .map(|v| v.name.clone())
+                .collect()
+        } else {
+            Vec::new()
+        }
+    }
+}
+
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -537,22 +554,6 @@ mod tests {
             };
             m.set(v.role, value);
             assert_eq!(m.get(v.role, 0.0).unwrap(), value, "{}", v.name);
-        }
-    }
-}
-
-impl crate::description::Feedthrough for ControllerModel {
-    /// u and err are computed from y (and ref) at the same communication point; est is state.
-    fn dependencies(output: &str) -> Vec<String> {
-        if output.starts_with("u.") || output.starts_with("err.") {
-            Self::table()
-                .rows()
-                .iter()
-                .filter(|v| v.causality == C::Input)
-                .map(|v| v.name.clone())
-                .collect()
-        } else {
-            Vec::new()
         }
     }
 }

@@ -281,7 +281,8 @@ impl<M: Model> Instance<M> {
             return self.refuse(f, &format!("invalid communicationStepSize = {h} s: allowed > 0 and finite"));
         }
         let tol = TIME_TOLERANCE * self.time.abs().max(1.0);
-        if !((t - self.time).abs() <= tol) {
+        let drift = (t - self.time).abs();
+        if drift.is_nan() || drift > tol {
             return self.refuse(
                 f,
                 &format!(

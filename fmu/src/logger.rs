@@ -113,7 +113,8 @@ impl Logger {
         if !self.enabled(category) {
             return;
         }
-        send(self.callback, self.environment, self.instance_name.as_ptr(), status, category, message);
+        // SAFETY: the callback and environment are the importer's, valid while the instance lives.
+        unsafe { send(self.callback, self.environment, self.instance_name.as_ptr(), status, category, message) };
     }
 
     /// An fmi2Error message.
@@ -142,7 +143,10 @@ impl Logger {
 }
 
 /// Calls the importer's logger with "%s"; interior NUL bytes are replaced so nothing is cut.
-pub fn send(
+///
+/// # Safety
+/// `callback` must be the importer's logger (or None) and `instance_name` NULL or a valid C string.
+pub unsafe fn send(
     callback: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
     instance_name: *const c_char,

@@ -59,7 +59,11 @@ fn a_panic_becomes_fatal_and_only_free_is_allowed_afterwards() {
     let mut log: Vec<(fmi2Status, String)> = Vec::new();
     let callbacks = fmi2CallbackFunctions {
         // SAFETY: same ABI for these arguments on x86-64 SysV (see `record`).
-        logger: Some(unsafe { std::mem::transmute::<*const (), _>(record as *const ()) }),
+        logger: Some(unsafe {
+            std::mem::transmute::<*const (), unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, ...)>(
+                record as *const (),
+            )
+        }),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
