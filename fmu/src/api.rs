@@ -2,6 +2,8 @@
 //! into [`Instance`]. Every body runs inside [`guarded!`]: a panic becomes fmi2Fatal with a
 //! logged message and never unwinds into the importer. Out-parameters are written only on
 //! success. [`crate::export_fmi2!`] instantiates these under the standard names.
+// guarded!'s inner closure is what gives `return` in an entry point's body its scope.
+#![allow(clippy::redundant_closure_call)]
 use crate::instance::Instance;
 use crate::logger::{send, Category, Logger};
 use crate::machine::Function;
