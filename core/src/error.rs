@@ -18,10 +18,12 @@ pub struct ConfigError {
 }
 
 impl ConfigError {
-    pub(crate) const fn new(field: &'static str, value: f64, allowed: &'static str) -> Self {
+    /// An error for a scalar field.
+    pub const fn new(field: &'static str, value: f64, allowed: &'static str) -> Self {
         Self { section: None, field, index: None, value, allowed }
     }
-    pub(crate) const fn at(field: &'static str, index: usize, value: f64, allowed: &'static str) -> Self {
+    /// An error for channel `index` (0-based) of a vector field.
+    pub const fn at(field: &'static str, index: usize, value: f64, allowed: &'static str) -> Self {
         Self { section: None, field, index: Some(index), value, allowed }
     }
 }

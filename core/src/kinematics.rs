@@ -29,6 +29,10 @@ impl Kinematics {
         let (sphi, cphi) = sincos(phi);
         let (sth, cth) = sincos(theta);
         let (spsi, cpsi) = sincos(psi);
+        if !(phi.is_finite() && theta.is_finite() && psi.is_finite()) {
+            // Inputs are checked before they get here, so this is a state that blew up.
+            return Err(StepError::NonFiniteState);
+        }
         if !(cth.abs() >= SINGULAR_MARGIN) {
             return Err(StepError::SingularAttitude { theta });
         }
