@@ -11,6 +11,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -230,3 +231,41 @@ def test_a_case_the_fmu_refuses_is_an_error_row_with_the_fmus_reason(tmp_path):
         assert r[col["reason"]].startswith("controller-")
         assert "invalid u_max[1] = 0: allowed u_max > u_min" in r[col["reason"]]
         assert r[col["reason"] + 1:] == n[col["reason"] + 1:]  # empty metrics, pass = 0
+
+
+def test_a_separate_cluster_needs_no_checkout(twenty, tmp_path):
+    """`dask scheduler` + `dask worker` started as their own processes, in an empty folder,
+    without this repository on their Python path and without access to the FMU folder's name:
+    the client ships the helper modules and the FMU bytes, and the rows equal native."""
+    cases, _, _, native_csv = twenty
+    bindir = Path(sys.executable).parent
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "STRATO_FMU_DIR")}
+    sched_file = tmp_path / "scheduler.json"
+    cwd = tmp_path / "elsewhere"
+    cwd.mkdir()
+    procs = [subprocess.Popen([str(bindir / "dask"), "scheduler", "--port", "0", "--no-dashboard",
+                               "--scheduler-file", str(sched_file)], cwd=cwd, env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        for _ in range(300):
+            if sched_file.exists() and sched_file.stat().st_size > 0:
+                break
+            time.sleep(0.1)
+        address = json.loads(sched_file.read_text())["address"]
+        procs.append(subprocess.Popen([str(bindir / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
+                                       "--no-dashboard", "--local-directory", str(cwd)], cwd=cwd, env=env,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from distributed import Client
+        with Client(address, timeout="30s") as c:
+            c.wait_for_workers(1, timeout=60)
+            assert c.run(lambda: any("python" == Path(p).name and (Path(p) / "strato_case.py").exists()
+                                     for p in sys.path)) == {next(iter(c.scheduler_info()["workers"])): False}
+        rows = strato_campaign.run_campaign(cases[:3], tmp_path / "out", scheduler=address, fmu_dir=FMU_DIR)
+        assert len(rows) == 3
+        expected = "".join(Path(native_csv).read_text().splitlines(keepends=True)[:4])
+        assert (tmp_path / "out" / "cases.csv").read_text() == expected
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
