@@ -269,3 +269,11 @@ def test_a_separate_cluster_needs_no_checkout(twenty, tmp_path):
             p.terminate()
         for p in procs:
             p.wait(timeout=30)
+
+
+def test_sample_times_other_than_max_step_equal_the_native_campaign(tmp_path):
+    native_csv = native(HERE / "sample_times.toml", tmp_path / "native")
+    cases = strato_campaign.load_plan(HERE / "sample_times.toml", strato=STRATO)
+    assert {c["dt"] for c in cases} == {0.002, 0.0025, 0.0005}
+    strato_campaign.run_campaign(cases, tmp_path / "dask", workers=2, fmu_dir=FMU_DIR)
+    assert_same_campaign(tmp_path / "dask" / "cases.csv", native_csv)
