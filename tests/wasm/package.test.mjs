@@ -146,6 +146,18 @@ test('bad input throws an Error with core\'s message and leaves the simulation u
   assert.ok(sim.finished, 'still runs after every refusal');
 });
 
+test('observerBiased is core\'s verdict on the sample time (h l dt > 0.1 in sampled mode)', () => {
+  const sim = new Simulation({ measurement: 'sampled', dt: 1e-3 });
+  assert.equal(sim.observerMaxSampleTime, 0.1 / (10 * 50));
+  assert.equal(sim.observerBiased, true, 'the paper gains at 1 kHz: h l dt = 0.5');
+  sim.setDt(1e-4);
+  assert.equal(sim.observerBiased, false);
+  sim.setMeasurement('continuous');
+  sim.setDt(1e-3);
+  assert.equal(sim.observerBiased, false, 'continuous mode is not sampled');
+  assert.equal(new Simulation().observerBiased, false);
+});
+
 test('referencePath samples core\'s helix over the duration', () => {
   const sim = new Simulation({ duration: 100 });
   const p = sim.referencePath(3);

@@ -172,6 +172,7 @@ test('sampled at a lower rate: the page reproduces the CLI and the observer bias
   await page.selectOption('#measurement', 'sampled');
   assert.equal(await page.isDisabled('#rate'), false, 'the rate control is enabled for sampled mode');
   await page.selectOption('#rate', '200');
+  assert.match(await page.textContent('#observer-note'), /Sampled at 0\.005 s: longer than the 0\.000200 s/);
   const m = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
   for (const law of LAWS) {
     const scenario = await page.evaluate((l) => window.strato.scenario(l), law);
@@ -182,6 +183,7 @@ test('sampled at a lower rate: the page reproduces the CLI and the observer bias
   }
   await page.selectOption('#measurement', 'continuous');
   assert.equal(await page.isDisabled('#rate'), true);
+  assert.equal((await page.textContent('#observer-note')).trim(), '', 'continuous mode has no sampled-observer bias');
 });
 
 test('play, pause and reset drive the live run', async () => {

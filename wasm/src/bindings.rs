@@ -70,9 +70,11 @@ impl WasmSimulation {
     /// Builds the scenario (JSON string or object; omitted keys = the paper's scenario).
     #[wasm_bindgen(constructor)]
     pub fn new(
-        #[wasm_bindgen(unchecked_param_type = "ScenarioInput")] scenario: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ScenarioInput | undefined")] scenario: Option<
+            JsValue,
+        >,
     ) -> Result<WasmSimulation, JsError> {
-        let text = json_text(&scenario, "scenario")?;
+        let text = json_text(&scenario.unwrap_or(JsValue::UNDEFINED), "scenario")?;
         let live = LiveSimulation::from_json(&text).map_err(|e| JsError::new(&e))?;
         Ok(WasmSimulation { live })
     }
@@ -177,6 +179,31 @@ impl WasmSimulation {
     #[wasm_bindgen(js_name = referencePath)]
     pub fn reference_path(&self, points: u32) -> Float64Array {
         Float64Array::from(&self.live.reference_path(points)[..])
+    }
+
+    /// The longest sample time for which the sampled observer is unbiased (h l dt <= 0.1,
+    /// scenario.md) with this scenario's gains [s]; the page warns when `dt` exceeds it.
+    #[wasm_bindgen(getter, js_name = observerMaxSampleTime)]
+    pub fn observer_max_sample_time(&self) -> f64 {
+        self.live
+            .simulation()
+            .controller()
+            .observer()
+            .max_sample_time()
+    }
+
+    /// True when the scenario samples its observer too slowly for its gains (`sampled` mode and
+    /// h l dt > 0.1): the sampled observer is biased and tracking degrades (scenario.md).
+    #[wasm_bindgen(getter, js_name = observerBiased)]
+    pub fn observer_biased(&self) -> bool {
+        let s = self.live.scenario();
+        s.measurement == strato_core::Measurement::Sampled
+            && self
+                .live
+                .simulation()
+                .controller()
+                .observer()
+                .sample_time_too_long(s.dt)
     }
 
     /// Current time t_k [s].

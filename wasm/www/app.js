@@ -79,7 +79,14 @@ function scenarios(s) {
     try {
       if (s.preset !== 'strato80') sim.setPreset(s.preset);
       if (s.limitScale !== 1) sim.setLimitScale(s.limitScale);
-      out[law] = { scenario: sim.scenario(), totalSteps: sim.totalSteps, metrics: sim.metrics(), reference: sim.referencePath(400) };
+      out[law] = {
+        scenario: sim.scenario(),
+        totalSteps: sim.totalSteps,
+        metrics: sim.metrics(),
+        reference: sim.referencePath(400),
+        observerBiased: sim.observerBiased,
+        observerMaxSampleTime: sim.observerMaxSampleTime,
+      };
     } finally {
       sim.free();
     }
@@ -98,6 +105,10 @@ function restart() {
   }
   errorBox.textContent = '';
   const first = next[LAWS[0]];
+  // Core's verdict on the sampled observer (scenario.md): shown, not hidden, as the rate drops.
+  $('observer-note').textContent = first.observerBiased
+    ? `Sampled at ${first.scenario.dt} s: longer than the ${first.observerMaxSampleTime.toPrecision(3)} s these observer gains allow (h·l·dt ≤ 0.1), so the sampled observer is biased and tracking degrades.`
+    : '';
   app.gen += 1;
   app.dt = first.scenario.dt;
   app.totalSteps = first.totalSteps;
