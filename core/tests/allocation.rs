@@ -1,15 +1,23 @@
 //! The control step allocates nothing: a counting global allocator sees zero heap allocations
 //! over 10 000 controller steps (and over plant steps and simulation steps).
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use strato_core::*;
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the measuring thread counts: the test harness allocates on its own threads.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -28,6 +36,7 @@ fn ten_thousand_steps_allocate_nothing() {
     let mut sampled = Simulation::new(&Scenario { measurement: Measurement::Sampled, ..Scenario::default() }).unwrap();
     let mut x = InitialState::default().state();
     let mut t = 0.0;
+    COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for _ in 0..10_000 {
         let out = ctrl.step(t, &x.x1, 1e-3).unwrap();
@@ -37,5 +46,6 @@ fn ten_thousand_steps_allocate_nothing() {
         t += 1e-3;
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
     assert_eq!(after - before, 0, "heap allocations in the step path");
 }
