@@ -89,9 +89,9 @@ def test_readme_example_runs():
 
 
 def test_readme_includes_the_example_and_the_generated_tables_verbatim():
-    readme = (ROOT / "fmu" / "README.md").read_text()
+    readme = (ROOT / "README.md").read_text()
     example = (ROOT / "tests" / "fmu" / "example_closed_loop.py").read_text()
-    assert example in readme, "fmu/README.md must include tests/fmu/example_closed_loop.py verbatim"
+    assert example in readme, "README.md must include tests/fmu/example_closed_loop.py verbatim"
     tables = subprocess.run([str(ROOT / "target" / "release" / "package-fmus"), "--variable-tables"],
                             check=True, capture_output=True, text=True).stdout
     assert tables.strip() in readme, "regenerate the tables: package-fmus --variable-tables"
