@@ -133,9 +133,26 @@ pub fn read_existing(path: &Path, header: &[String]) -> Result<BTreeMap<u64, Vec
     Ok(done)
 }
 
+/// Finished rows may only be reused by the same campaign (any `runs`): the configuration is
+/// kept beside the CSV and compared on resume.
+fn check_same_campaign(cfg: &CampaignConfig, csv: &Path) -> Result<(), String> {
+    let stamp = csv.with_file_name("campaign-config.toml");
+    let this = toml::to_string(&CampaignConfig { runs: 0, ..cfg.clone() }).map_err(|e| e.to_string())?;
+    match std::fs::read_to_string(&stamp) {
+        Ok(prev) if csv.exists() && prev != this => Err(format!(
+            "{} holds cases of another campaign configuration (seed, distributions, criteria or scenario differ; \
+             see {}); use another --out or remove it",
+            csv.display(),
+            stamp.display()
+        )),
+        _ => std::fs::write(&stamp, this).map_err(|e| format!("{}: {e}", stamp.display())),
+    }
+}
+
 /// Runs (or resumes) a campaign; returns every row in case order.
 pub fn run(cfg: &CampaignConfig, csv: &Path, jobs: Option<usize>, progress: bool) -> Result<Vec<Vec<String>>, String> {
     let header = header(cfg);
+    check_same_campaign(cfg, csv)?;
     let mut done = read_existing(csv, &header)?;
     done.retain(|i, _| *i < cfg.runs);
     let todo: Vec<u64> = (0..cfg.runs).filter(|i| !done.contains_key(i)).collect();

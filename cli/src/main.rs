@@ -193,8 +193,13 @@ fn main() -> ExitCode {
             cfg.runs = runs.unwrap_or(cfg.runs);
             cfg.seed = seed.unwrap_or(cfg.seed);
             if plan {
+                use std::io::Write;
+                let mut out = std::io::stdout().lock();
                 for i in 0..cfg.runs {
-                    println!("{}", campaign::plan_line(&cfg, &cfg.case(i)));
+                    // A closed pipe (`| head`) ends the listing quietly.
+                    if writeln!(out, "{}", campaign::plan_line(&cfg, &cfg.case(i))).is_err() {
+                        break;
+                    }
                 }
                 return ExitCode::SUCCESS;
             }

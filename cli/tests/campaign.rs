@@ -111,3 +111,14 @@ fn a_case_replays_alone_with_its_seed() {
     assert_eq!(v["iae_pos"].as_f64().unwrap(), col("iae_pos").parse::<f64>().unwrap());
     assert_eq!(v["ise_torque"].as_f64().unwrap(), col("ise_torque").parse::<f64>().unwrap());
 }
+
+#[test]
+fn resuming_with_another_configuration_is_refused() {
+    // Rows of one campaign must never be mixed into another's results.
+    let d = dir("other-config");
+    let c = config(&d, CONFIG);
+    campaign(&c, &d.join("out"), &["--runs", "2"]);
+    let o = strato(&["campaign", c.to_str().unwrap(), "--out", d.join("out").to_str().unwrap(), "--seed", "99"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another campaign configuration"));
+}
