@@ -24,7 +24,8 @@ fi
 # No --locked: the CLI's lockfile pins a crate the registry no longer serves.
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $version" ]; then
   echo "[wasm] cargo install wasm-bindgen-cli --version $version (a few minutes, once)"
-  cargo install wasm-bindgen-cli --version "$version"
+  # --force: a binary removed by hand leaves cargo believing it is still installed.
+  cargo install --force wasm-bindgen-cli --version "$version"
 fi
 if [ ! -f wasm/www/node_modules/.package-lock.json ] || [ wasm/www/package-lock.json -nt wasm/www/node_modules/.package-lock.json ]; then
   echo "[wasm] npm ci (wasm/www)"
