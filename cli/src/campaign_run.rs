@@ -66,7 +66,7 @@ pub fn run_case(cfg: &CampaignConfig, case: &Case) -> Outcome {
         None => format!(
             "|zeta_e| never stayed below {} m (final {:.4e} m)",
             c.max_position_error,
-            norm3(&m.final_error[..3])
+            m.final_position_error()
         ),
     });
     Outcome { metrics: Some(m), failure: None, missed, pass }
@@ -96,8 +96,8 @@ pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
     match &o.metrics {
         Some(m) => {
             r.extend([m.iae_pos, m.iae_att, m.itae_pos, m.itae_att, m.ise_force, m.ise_torque].iter().map(|v| format!("{v}")));
-            r.push(format!("{}", norm3(&m.final_error[..3])));
-            r.push(format!("{}", norm3(&m.final_error[3..])));
+            r.push(format!("{}", m.final_position_error()));
+            r.push(format!("{}", m.final_attitude_error()));
             r.push(fmt_opt(m.settle_1m));
             r.push(fmt_opt(m.settle_0p1m));
             r.push(format!("{}", m.peak_u[..3].iter().cloned().fold(0.0, f64::max)));

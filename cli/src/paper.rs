@@ -160,7 +160,6 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
 fn sampling_statement(base: &Scenario, cont: &RunResult, samp: &RunResult) -> String {
     let hl = base.controller.h * base.controller.l;
     let need = 0.1 / hl;
-    let pos = |m: &Metrics| (m.final_error[0].powi(2) + m.final_error[1].powi(2) + m.final_error[2].powi(2)).sqrt();
     format!(
         "What sampling does to the observer: in sampled mode the ESO sees y held over each {dt} ms step. With its \
          bandwidth h l = {hl} rad/s, h l dt = {hld} (> 0.1), so the sampled observer is biased: over the second half \
@@ -171,8 +170,8 @@ fn sampling_statement(base: &Scenario, cont: &RunResult, samp: &RunResult) -> St
         hld = hl * base.dt,
         bs = samp.velocity_bias,
         bc = cont.velocity_bias,
-        ps = pos(&samp.metrics),
-        pc = pos(&cont.metrics),
+        ps = samp.metrics.final_position_error(),
+        pc = cont.metrics.final_position_error(),
     )
 }
 

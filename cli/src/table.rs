@@ -17,10 +17,6 @@ pub fn table2(m: &Metrics) -> [f64; 6] {
     [m.iae_pos, m.iae_att, m.itae_pos, m.itae_att, m.ise_force, m.ise_torque]
 }
 
-fn norm3(v: &[f64]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
-
 fn settle(t: Option<f64>) -> String {
     t.map_or("never".into(), |t| format!("{t:.3}"))
 }
@@ -29,8 +25,8 @@ fn settle(t: Option<f64>) -> String {
 pub fn extra_rows(bsmc: &Metrics, bnft: &Metrics) -> Vec<(String, String, String)> {
     let row = |name: &str, f: &dyn Fn(&Metrics) -> String| (name.to_string(), f(bsmc), f(bnft));
     vec![
-        row("final |zeta_e| [m]", &|m| format!("{:.4e}", norm3(&m.final_error[..3]))),
-        row("final |gamma_e| [rad]", &|m| format!("{:.4e}", norm3(&m.final_error[3..]))),
+        row("final |zeta_e| [m]", &|m| format!("{:.4e}", m.final_position_error())),
+        row("final |gamma_e| [rad]", &|m| format!("{:.4e}", m.final_attitude_error())),
         row("|zeta_e| < 1 m after [s]", &|m| settle(m.settle_1m)),
         row("|zeta_e| < 0.1 m after [s]", &|m| settle(m.settle_0p1m)),
         row("peak |u_v| [N]", &|m| format!("{:.4e}", m.peak_u[..3].iter().cloned().fold(0.0, f64::max))),

@@ -32,6 +32,19 @@ pub struct Metrics {
     pub tv_u: [f64; 6],
 }
 
+impl Metrics {
+    /// |zeta_e| at the end of the run [m].
+    pub fn final_position_error(&self) -> f64 {
+        let e = &self.final_error;
+        libm::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+    }
+    /// |gamma_e| at the end of the run [rad].
+    pub fn final_attitude_error(&self) -> f64 {
+        let e = &self.final_error;
+        libm::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
+    }
+}
+
 /// Accumulates [`Metrics`] sample by sample in constant memory.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MetricsAccumulator {
