@@ -1,8 +1,10 @@
 //! The paper's figures 4-17 as SVG (docs/scenario.md, "Figures"): both laws together, the reference
 //! dashed, the actuator limits dashed green. Data are the decimated samples of each run.
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
-use strato_core::Sample;
+use strato_core::{Sample, AXES, INPUTS};
 
 /// Decimated samples of one run.
 pub struct Trace {
@@ -19,9 +21,69 @@ pub fn col(name: &str) -> usize {
     Sample::COLUMNS.iter().position(|c| *c == name).unwrap_or_else(|| panic!("no column {name}"))
 }
 
+/// One figure: its file, its caption in the report, the title drawn in the image and what it plots.
+struct Figure {
+    file: &'static str,
+    caption: &'static str,
+    title: &'static str,
+    draw: Draw,
+}
+
+/// What a figure plots.
+#[derive(Clone, Copy)]
+enum Draw {
+    /// The trajectory in 3-D (x, altitude, y).
+    Trajectory3d,
+    /// The x-z and y-z projections.
+    Projections,
+    /// One panel per channel of a subsystem (`first` = 0 for position, 3 for attitude), in `units`.
+    Panels { plot: Plot, first: usize, units: &'static str },
+}
+
+/// The quantity a panel of channel `n` plots.
+#[derive(Clone, Copy)]
+enum Plot {
+    /// `{prefix}n` with its reference `{prefix}n_d` dashed ("" the pose, "d" its rate).
+    Tracking(&'static str),
+    /// The tracking error `e_n`.
+    Error,
+    /// The input `u_n` (n an input name) with its saturation limits.
+    Input,
+    /// The observer's rate error `esterr_dn`.
+    ObserverError,
+    /// The disturbance `D_n` with its estimate `Dhat_n` dashed.
+    Disturbance,
+}
+
+const POSITION: usize = 0;
+const ATTITUDE: usize = 3;
+
+const fn panels(plot: Plot, first: usize, units: &'static str) -> Draw {
+    Draw::Panels { plot, first, units }
+}
+
+/// Figures 4-17 in the order of the report.
+#[rustfmt::skip] // one figure per line
+const FIGURES: [Figure; 14] = [
+    Figure { file: "fig04_trajectory_3d.svg", caption: "Fig. 4: trajectory tracking in 3-D", title: "Fig. 4: trajectory tracking in three-dimensional space", draw: Draw::Trajectory3d },
+    Figure { file: "fig05_projections.svg", caption: "Fig. 5: x-z and y-z projections", title: "Fig. 5: projections on the x-z and y-z planes (altitude = -z)", draw: Draw::Projections },
+    Figure { file: "fig06_position.svg", caption: "Fig. 6: position tracking", title: "Fig. 6: position tracking", draw: panels(Plot::Tracking(""), POSITION, "m") },
+    Figure { file: "fig07_attitude.svg", caption: "Fig. 7: attitude tracking", title: "Fig. 7: attitude tracking", draw: panels(Plot::Tracking(""), ATTITUDE, "rad") },
+    Figure { file: "fig08_position_error.svg", caption: "Fig. 8: position tracking errors", title: "Fig. 8: position tracking errors", draw: panels(Plot::Error, POSITION, "m") },
+    Figure { file: "fig09_attitude_error.svg", caption: "Fig. 9: attitude tracking errors", title: "Fig. 9: attitude tracking errors", draw: panels(Plot::Error, ATTITUDE, "rad") },
+    Figure { file: "fig10_linear_velocity.svg", caption: "Fig. 10: linear velocity tracking (x2 = earth-frame rates)", title: "Fig. 10: linear velocity tracking", draw: panels(Plot::Tracking("d"), POSITION, "m/s") },
+    Figure { file: "fig11_angular_velocity.svg", caption: "Fig. 11: angular velocity tracking (Euler rates)", title: "Fig. 11: angular velocity tracking", draw: panels(Plot::Tracking("d"), ATTITUDE, "rad/s") },
+    Figure { file: "fig12_forces.svg", caption: "Fig. 12: force inputs sat(u) with the saturation limits", title: "Fig. 12: force inputs", draw: panels(Plot::Input, POSITION, "N") },
+    Figure { file: "fig13_torques.svg", caption: "Fig. 13: torque inputs sat(u) with the saturation limits", title: "Fig. 13: torque inputs", draw: panels(Plot::Input, ATTITUDE, "N m") },
+    Figure { file: "fig14_observer_error_position.svg", caption: "Fig. 14: ESO errors, position subsystem", title: "Fig. 14: observation errors of the ESO, position subsystem", draw: panels(Plot::ObserverError, POSITION, "m/s") },
+    Figure { file: "fig15_observer_error_attitude.svg", caption: "Fig. 15: ESO errors, attitude subsystem", title: "Fig. 15: observation errors of the ESO, attitude subsystem", draw: panels(Plot::ObserverError, ATTITUDE, "rad/s") },
+    Figure { file: "fig16_disturbance_position.svg", caption: "Fig. 16: disturbance and its estimate, position subsystem", title: "Fig. 16: disturbance D and estimate D_hat, position subsystem", draw: panels(Plot::Disturbance, POSITION, "m/s^2") },
+    Figure { file: "fig17_disturbance_attitude.svg", caption: "Fig. 17: disturbance and its estimate, attitude subsystem", title: "Fig. 17: disturbance D and estimate D_hat, attitude subsystem", draw: panels(Plot::Disturbance, ATTITUDE, "rad/s^2") },
+];
+
 struct Panel {
     ylabel: String,
-    /// (column, scale) plotted for every trace.
+    /// Column plotted for every trace.
     column: usize,
     /// Reference column drawn dashed from the first trace.
     reference: Option<usize>,
@@ -31,10 +93,33 @@ struct Panel {
     limits: Option<(f64, f64)>,
 }
 
+impl Plot {
+    /// The panel of channel `i` (0..6) of u or the pose.
+    fn panel(self, i: usize, units: &str, u_min: &[f64; 6], u_max: &[f64; 6]) -> Panel {
+        let n = AXES[i];
+        let (label, column) = match self {
+            Plot::Tracking(prefix) => (n.to_string(), format!("{prefix}{n}")),
+            Plot::Error => (format!("e_{n}"), format!("e_{n}")),
+            Plot::Input => (INPUTS[i].to_string(), format!("u_{}", INPUTS[i])),
+            Plot::ObserverError => (format!("x2 - x2_hat, d{n}"), format!("esterr_d{n}")),
+            Plot::Disturbance => (format!("D_{n}"), format!("D_{n}")),
+        };
+        Panel {
+            ylabel: format!("{label} [{units}]"),
+            reference: matches!(self, Plot::Tracking(_)).then(|| col(&format!("{column}_d"))),
+            column: col(&column),
+            estimate: matches!(self, Plot::Disturbance).then(|| col(&format!("Dhat_{n}"))),
+            limits: matches!(self, Plot::Input).then(|| (u_min[i], u_max[i])),
+        }
+    }
+}
+
 const REF: RGBColor = RGBColor(0, 0, 0);
 const LIMIT: RGBColor = RGBColor(0, 150, 0);
 
 type Res = Result<(), Box<dyn std::error::Error>>;
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+type Chart2d<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -49,10 +134,57 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn panels_figure(path: &Path, title: &str, traces: &[Trace], panels: &[Panel]) -> Res {
-    let root = SVGBackend::new(path, (900, 260 * panels.len() as u32 + 40)).into_drawing_area();
+/// A white SVG canvas of `size` with `title` on top; the returned area is below the title.
+fn canvas<'a>(path: &'a Path, size: (u32, u32), title: &str) -> Result<Area<'a>, Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = root.titled(title, ("sans-serif", 20))?;
+    Ok(root.titled(title, ("sans-serif", 20))?)
+}
+
+/// The legend's sample of a line in `style`.
+fn key<S: Into<ShapeStyle> + Copy + 'static>(style: S) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style)
+}
+
+/// A 2-D chart with its mesh and axis labels, lines only (no light grid).
+fn chart_2d<'a, 'b>(
+    area: &'a Area<'b>,
+    x: (f64, f64),
+    y: (f64, f64),
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<Chart2d<'a, 'b>, Box<dyn std::error::Error>> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).light_line_style(WHITE.mix(0.0)).draw()?;
+    Ok(chart)
+}
+
+/// The first trace's reference, dashed black; `point` gives a row's (x, y).
+fn draw_reference(chart: &mut Chart2d, traces: &[Trace], point: impl Fn(&[f64; 79]) -> (f64, f64) + Clone) -> Res {
+    if let Some(t) = traces.first() {
+        chart
+            .draw_series(DashedLineSeries::new(t.rows.iter().map(point), 6, 4, REF.stroke_width(1)))?
+            .label("reference")
+            .legend(key(REF));
+    }
+    Ok(())
+}
+
+/// One trace, solid in its colour and labelled with its law; `point` gives a row's (x, y).
+fn draw_trace(chart: &mut Chart2d, t: &Trace, point: impl Fn(&[f64; 79]) -> (f64, f64)) -> Res {
+    chart
+        .draw_series(LineSeries::new(t.rows.iter().map(point), t.color.stroke_width(1)))?
+        .label(t.label.as_str())
+        .legend(key(t.color));
+    Ok(())
+}
+
+fn panels_figure(path: &Path, title: &str, traces: &[Trace], panels: &[Panel]) -> Res {
+    let root = canvas(path, (900, 260 * panels.len() as u32 + 40), title)?;
     let areas = root.split_evenly((panels.len(), 1));
     let t_end = traces.iter().flat_map(|t| t.rows.last().map(|r| r[0])).fold(1e-9, f64::max);
     for (area, p) in areas.iter().zip(panels) {
@@ -65,34 +197,14 @@ fn panels_figure(path: &Path, title: &str, traces: &[Trace], panels: &[Panel]) -
             ys.push(lo * 1.05);
             ys.push(hi * 1.05);
         }
-        let (y0, y1) = range(ys.into_iter());
-        let mut chart = ChartBuilder::on(area)
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0.0..t_end, y0..y1)?;
-        chart.configure_mesh().x_desc("t [s]").y_desc(p.ylabel.as_str()).light_line_style(WHITE.mix(0.0)).draw()?;
+        let mut chart = chart_2d(area, (0.0, t_end), range(ys.into_iter()), "t [s]", p.ylabel.as_str())?;
         if let Some(rc) = p.reference {
-            if let Some(t) = traces.first() {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        t.rows.iter().map(|r| (r[0], r[rc])),
-                        6,
-                        4,
-                        REF.stroke_width(1),
-                    ))?
-                    .label("reference")
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], REF));
-            }
+            draw_reference(&mut chart, traces, |r| (r[0], r[rc]))?;
         }
         for t in traces {
-            let color = t.color;
-            chart
-                .draw_series(LineSeries::new(t.rows.iter().map(|r| (r[0], r[p.column])), color.stroke_width(1)))?
-                .label(t.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            draw_trace(&mut chart, t, |r| (r[0], r[p.column]))?;
             if let Some(ec) = p.estimate {
-                let light = color.mix(0.6);
+                let light = t.color.mix(0.6);
                 chart
                     .draw_series(DashedLineSeries::new(
                         t.rows.iter().map(|r| (r[0], r[ec])),
@@ -101,7 +213,7 @@ fn panels_figure(path: &Path, title: &str, traces: &[Trace], panels: &[Panel]) -
                         light.stroke_width(1),
                     ))?
                     .label(format!("{} estimate", t.label))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], light));
+                    .legend(key(light));
             }
         }
         if let Some((lo, hi)) = p.limits {
@@ -111,7 +223,7 @@ fn panels_figure(path: &Path, title: &str, traces: &[Trace], panels: &[Panel]) -
             chart
                 .draw_series(std::iter::once(PathElement::new(vec![(0.0, hi), (0.0, hi)], LIMIT)))?
                 .label("saturation limit")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], LIMIT));
+                .legend(key(LIMIT));
         }
         chart
             .configure_series_labels()
@@ -124,40 +236,19 @@ fn panels_figure(path: &Path, title: &str, traces: &[Trace], panels: &[Panel]) -
     Ok(())
 }
 
-fn projection(path: &Path, traces: &[Trace]) -> Res {
-    let root = SVGBackend::new(path, (1000, 460)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let root = root.titled("Fig. 5: projections on the x-z and y-z planes (altitude = -z)", ("sans-serif", 20))?;
+fn projection(path: &Path, title: &str, traces: &[Trace]) -> Res {
+    let root = canvas(path, (1000, 460), title)?;
     let halves = root.split_evenly((1, 2));
     for (area, (xc, name)) in halves.iter().zip([(col("x"), "x [m]"), (col("y"), "y [m]")]) {
         let zc = col("z");
         let xd = if xc == col("x") { col("x_d") } else { col("y_d") };
         let all = || traces.iter().flat_map(|t| t.rows.iter());
-        let (x0, x1) = range(all().flat_map(|r| [r[xc], r[xd]]));
-        let (h0, h1) = range(all().flat_map(|r| [-r[zc], -r[col("z_d")]]));
-        let mut chart = ChartBuilder::on(area)
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, h0..h1)?;
-        chart.configure_mesh().x_desc(name).y_desc("altitude [m]").light_line_style(WHITE.mix(0.0)).draw()?;
-        if let Some(t) = traces.first() {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    t.rows.iter().map(|r| (r[xd], -r[col("z_d")])),
-                    6,
-                    4,
-                    REF.stroke_width(1),
-                ))?
-                .label("reference")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], REF));
-        }
+        let x = range(all().flat_map(|r| [r[xc], r[xd]]));
+        let h = range(all().flat_map(|r| [-r[zc], -r[col("z_d")]]));
+        let mut chart = chart_2d(area, x, h, name, "altitude [m]")?;
+        draw_reference(&mut chart, traces, |r| (r[xd], -r[col("z_d")]))?;
         for t in traces {
-            let color = t.color;
-            chart
-                .draw_series(LineSeries::new(t.rows.iter().map(|r| (r[xc], -r[zc])), color.stroke_width(1)))?
-                .label(t.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            draw_trace(&mut chart, t, |r| (r[xc], -r[zc]))?;
         }
         chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
     }
@@ -165,10 +256,8 @@ fn projection(path: &Path, traces: &[Trace]) -> Res {
     Ok(())
 }
 
-fn trajectory_3d(path: &Path, traces: &[Trace]) -> Res {
-    let root = SVGBackend::new(path, (900, 700)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let root = root.titled("Fig. 4: trajectory tracking in three-dimensional space", ("sans-serif", 20))?;
+fn trajectory_3d(path: &Path, title: &str, traces: &[Trace]) -> Res {
+    let root = canvas(path, (900, 700), title)?;
     let all = || traces.iter().flat_map(|t| t.rows.iter());
     let (x0, x1) = range(all().flat_map(|r| [r[col("x")], r[col("x_d")]]));
     let (y0, y1) = range(all().flat_map(|r| [r[col("y")], r[col("y_d")]]));
@@ -188,7 +277,7 @@ fn trajectory_3d(path: &Path, traces: &[Trace]) -> Res {
                 REF.stroke_width(1),
             ))?
             .label("reference (x, altitude, y)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], REF));
+            .legend(key(REF));
     }
     for t in traces {
         let color = t.color;
@@ -198,7 +287,7 @@ fn trajectory_3d(path: &Path, traces: &[Trace]) -> Res {
                 color.stroke_width(2),
             ))?
             .label(t.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            .legend(key(color));
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
     root.present()?;
@@ -212,145 +301,16 @@ pub fn write_all(
     u_max: &[f64; 6],
     u_min: &[f64; 6],
 ) -> Result<Vec<(String, String)>, Box<dyn std::error::Error>> {
-    let mut out = Vec::new();
-    let mut add = |file: &str, caption: &str| {
-        out.push((file.to_string(), caption.to_string()));
-        dir.join(file)
-    };
-    trajectory_3d(&add("fig04_trajectory_3d.svg", "Fig. 4: trajectory tracking in 3-D"), traces)?;
-    projection(&add("fig05_projections.svg", "Fig. 5: x-z and y-z projections"), traces)?;
-    let tracking = |names: [&str; 3], units: &str, reference: bool, prefix: &str| -> Vec<Panel> {
-        names
-            .iter()
-            .map(|n| Panel {
-                ylabel: format!("{n} [{units}]"),
-                column: col(&format!("{prefix}{n}")),
-                reference: reference.then(|| col(&format!("{prefix}{n}_d"))),
-                estimate: None,
-                limits: None,
-            })
-            .collect()
-    };
-    panels_figure(
-        &add("fig06_position.svg", "Fig. 6: position tracking"),
-        "Fig. 6: position tracking",
-        traces,
-        &tracking(["x", "y", "z"], "m", true, ""),
-    )?;
-    panels_figure(
-        &add("fig07_attitude.svg", "Fig. 7: attitude tracking"),
-        "Fig. 7: attitude tracking",
-        traces,
-        &tracking(["phi", "theta", "psi"], "rad", true, ""),
-    )?;
-    let errors = |names: [&str; 3], units: &str| -> Vec<Panel> {
-        names
-            .iter()
-            .map(|n| Panel {
-                ylabel: format!("e_{n} [{units}]"),
-                column: col(&format!("e_{n}")),
-                reference: None,
-                estimate: None,
-                limits: None,
-            })
-            .collect()
-    };
-    panels_figure(
-        &add("fig08_position_error.svg", "Fig. 8: position tracking errors"),
-        "Fig. 8: position tracking errors",
-        traces,
-        &errors(["x", "y", "z"], "m"),
-    )?;
-    panels_figure(
-        &add("fig09_attitude_error.svg", "Fig. 9: attitude tracking errors"),
-        "Fig. 9: attitude tracking errors",
-        traces,
-        &errors(["phi", "theta", "psi"], "rad"),
-    )?;
-    panels_figure(
-        &add("fig10_linear_velocity.svg", "Fig. 10: linear velocity tracking (x2 = earth-frame rates)"),
-        "Fig. 10: linear velocity tracking",
-        traces,
-        &tracking(["x", "y", "z"], "m/s", true, "d"),
-    )?;
-    panels_figure(
-        &add("fig11_angular_velocity.svg", "Fig. 11: angular velocity tracking (Euler rates)"),
-        "Fig. 11: angular velocity tracking",
-        traces,
-        &tracking(["phi", "theta", "psi"], "rad/s", true, "d"),
-    )?;
-    let inputs = |names: [&str; 3], base: usize, units: &str| -> Vec<Panel> {
-        names
-            .iter()
-            .enumerate()
-            .map(|(i, n)| Panel {
-                ylabel: format!("{n} [{units}]"),
-                column: col(&format!("u_{n}")),
-                reference: None,
-                estimate: None,
-                limits: Some((u_min[base + i], u_max[base + i])),
-            })
-            .collect()
-    };
-    panels_figure(
-        &add("fig12_forces.svg", "Fig. 12: force inputs sat(u) with the saturation limits"),
-        "Fig. 12: force inputs",
-        traces,
-        &inputs(["Fx", "Fy", "Fz"], 0, "N"),
-    )?;
-    panels_figure(
-        &add("fig13_torques.svg", "Fig. 13: torque inputs sat(u) with the saturation limits"),
-        "Fig. 13: torque inputs",
-        traces,
-        &inputs(["Mx", "My", "Mz"], 3, "N m"),
-    )?;
-    let obs = |names: [&str; 3], units: &str| -> Vec<Panel> {
-        names
-            .iter()
-            .map(|n| Panel {
-                ylabel: format!("x2 - x2_hat, d{n} [{units}]"),
-                column: col(&format!("esterr_d{n}")),
-                reference: None,
-                estimate: None,
-                limits: None,
-            })
-            .collect()
-    };
-    panels_figure(
-        &add("fig14_observer_error_position.svg", "Fig. 14: ESO errors, position subsystem"),
-        "Fig. 14: observation errors of the ESO, position subsystem",
-        traces,
-        &obs(["x", "y", "z"], "m/s"),
-    )?;
-    panels_figure(
-        &add("fig15_observer_error_attitude.svg", "Fig. 15: ESO errors, attitude subsystem"),
-        "Fig. 15: observation errors of the ESO, attitude subsystem",
-        traces,
-        &obs(["phi", "theta", "psi"], "rad/s"),
-    )?;
-    let dist = |names: [&str; 3], units: &str| -> Vec<Panel> {
-        names
-            .iter()
-            .map(|n| Panel {
-                ylabel: format!("D_{n} [{units}]"),
-                column: col(&format!("D_{n}")),
-                reference: None,
-                estimate: Some(col(&format!("Dhat_{n}"))),
-                limits: None,
-            })
-            .collect()
-    };
-    panels_figure(
-        &add("fig16_disturbance_position.svg", "Fig. 16: disturbance and its estimate, position subsystem"),
-        "Fig. 16: disturbance D and estimate D_hat, position subsystem",
-        traces,
-        &dist(["x", "y", "z"], "m/s^2"),
-    )?;
-    panels_figure(
-        &add("fig17_disturbance_attitude.svg", "Fig. 17: disturbance and its estimate, attitude subsystem"),
-        "Fig. 17: disturbance D and estimate D_hat, attitude subsystem",
-        traces,
-        &dist(["phi", "theta", "psi"], "rad/s^2"),
-    )?;
-    Ok(out)
+    for f in &FIGURES {
+        let path = dir.join(f.file);
+        match f.draw {
+            Draw::Trajectory3d => trajectory_3d(&path, f.title, traces)?,
+            Draw::Projections => projection(&path, f.title, traces)?,
+            Draw::Panels { plot, first, units } => {
+                let panels: Vec<Panel> = (first..first + 3).map(|i| plot.panel(i, units, u_min, u_max)).collect();
+                panels_figure(&path, f.title, traces, &panels)?
+            }
+        }
+    }
+    Ok(FIGURES.iter().map(|f| (f.file.to_string(), f.caption.to_string())).collect())
 }
