@@ -382,6 +382,18 @@ mod tests {
         c
     }
 
+    /// `config()` with the continuous analysis at 1 ms and a sampled setup at 100 Hz per observer.
+    fn with_setups(observers: &[ObserverKind]) -> CampaignConfig {
+        let mut c = config();
+        c.setups = vec![Setup { measurement: Measurement::Continuous, dt: 1e-3, observer: None }];
+        c.setups.extend(observers.iter().map(|&o| Setup {
+            measurement: Measurement::Sampled,
+            dt: 0.01,
+            observer: Some(o),
+        }));
+        c
+    }
+
     #[test]
     fn cases_are_deterministic_per_seed() {
         // The same seed gives the same case whatever else is drawn first.
@@ -406,12 +418,7 @@ mod tests {
     #[test]
     fn setups_draw_measurement_dt_and_observer_together() {
         // A setup is drawn as one: no case mixes one setup's dt with another's measurement.
-        let mut c = config();
-        c.setups = vec![
-            Setup { measurement: Measurement::Continuous, dt: 1e-3, observer: None },
-            Setup { measurement: Measurement::Sampled, dt: 0.01, observer: Some(ObserverKind::Discrete) },
-            Setup { measurement: Measurement::Sampled, dt: 0.01, observer: Some(ObserverKind::Eso) },
-        ];
+        let c = with_setups(&[ObserverKind::Discrete, ObserverKind::Eso]);
         c.validate().unwrap();
         let mut seen = std::collections::BTreeSet::new();
         for i in 0..200 {
@@ -429,11 +436,7 @@ mod tests {
     #[test]
     fn the_observer_override_keeps_the_draws() {
         // --observer changes only the observer: the same cases, so the comparison is paired.
-        let mut c = config();
-        c.setups = vec![
-            Setup { measurement: Measurement::Continuous, dt: 1e-3, observer: None },
-            Setup { measurement: Measurement::Sampled, dt: 0.01, observer: Some(ObserverKind::Discrete) },
-        ];
+        let c = with_setups(&[ObserverKind::Discrete]);
         let mut o = c.clone();
         o.override_controller(Some(ObserverKind::Eso), Some([5.0; 6]));
         for i in 0..50 {

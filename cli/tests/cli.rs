@@ -7,6 +7,14 @@ fn strato(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_strato")).args(args).output().expect("runs")
 }
 
+/// Runs strato, which must refuse with exit code 2; returns its (stderr, stdout).
+fn refused(args: &[&str]) -> (String, String) {
+    let out = strato(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    (err, String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
 fn tmp(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("strato-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -33,19 +41,8 @@ fn print_default_round_trips_through_simulate() {
 fn json_has_the_documented_keys() {
     let out = strato(&["simulate", "--duration", "1", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for k in [
-        "iae_pos",
-        "iae_att",
-        "itae_pos",
-        "itae_att",
-        "ise_force",
-        "ise_torque",
-        "final_error",
-        "settle_1m",
-        "settle_0p1m",
-        "peak_u",
-        "tv_u",
-    ] {
+    let keys = "iae_pos iae_att itae_pos itae_att ise_force ise_torque final_error settle_1m settle_0p1m peak_u tv_u";
+    for k in keys.split(' ') {
         assert!(v.get(k).is_some(), "missing {k}");
     }
     assert_eq!(v["peak_u"].as_array().unwrap().len(), 6);
@@ -61,11 +58,9 @@ fn bad_scenarios_exit_2_naming_the_key() {
     ];
     for (name, text, key) in cases {
         let file = tmp(name, text);
-        let out = strato(&["simulate", file.to_str().unwrap(), "--json"]);
-        assert_eq!(out.status.code(), Some(2), "{name}");
-        let err = String::from_utf8_lossy(&out.stderr);
+        let (err, stdout) = refused(&["simulate", file.to_str().unwrap(), "--json"]);
         assert!(err.contains(key), "{name}: {err}");
-        assert!(out.stdout.is_empty());
+        assert!(stdout.is_empty());
     }
 }
 
@@ -121,15 +116,12 @@ fn the_default_sampled_controller_tracks_at_100_hz() {
 fn a_diverging_run_exits_2_with_the_reason() {
     // At 5 Hz BNFTSMC's loop is not held between samples and diverges (docs/control.md): core's
     // divergence guard refuses the step, and the user gets that message, not NaN metrics.
-    let out = strato(&["simulate", "--measurement", "sampled", "--dt", "0.2", "--json"]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let (err, stdout) = refused(&["simulate", "--measurement", "sampled", "--dt", "0.2", "--json"]);
     assert!(err.contains("strato: diverged at t = 6.400 s: ") && err.contains("not finite"), "{err}");
     assert!(!err.contains("diverged: diverged"), "{err}");
-    assert!(out.stdout.is_empty(), "no metrics for a refused run");
-    let out = strato(&["simulate", "--measurement", "sampled", "--dt", "0.2"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(!String::from_utf8_lossy(&out.stdout).contains("NaN"));
+    assert!(stdout.is_empty(), "no metrics for a refused run");
+    let (_, stdout) = refused(&["simulate", "--measurement", "sampled", "--dt", "0.2"]);
+    assert!(!stdout.contains("NaN"));
 }
 
 #[test]
@@ -156,18 +148,14 @@ fn observer_flags_equal_the_scenario_keys() {
 
 #[test]
 fn bad_observer_flags_exit_2_naming_them() {
-    let out = strato(&["simulate", "--measurement", "sampled", "--omega-o", "0", "--json"]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let (err, _) = refused(&["simulate", "--measurement", "sampled", "--omega-o", "0", "--json"]);
     assert!(err.contains("controller.omega_o[1] = 0") && err.contains("omega_o > 0"), "{err}");
     for bad in ["1,2", "fast"] {
-        let out = strato(&["simulate", "--omega-o", bad, "--json"]);
-        assert_eq!(out.status.code(), Some(2));
-        assert!(String::from_utf8_lossy(&out.stderr).contains("six comma-separated"), "{bad}");
+        let (err, _) = refused(&["simulate", "--omega-o", bad, "--json"]);
+        assert!(err.contains("six comma-separated"), "{bad}");
     }
-    let out = strato(&["simulate", "--observer", "kalman", "--json"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("discrete"));
+    let (err, _) = refused(&["simulate", "--observer", "kalman", "--json"]);
+    assert!(err.contains("discrete"));
 }
 
 #[test]
