@@ -2,12 +2,9 @@
 //! that a C program can close the loop without Rust. `strato_airship_step` is the plant half of
 //! the native `sampled` loop: RK4 substeps of at most max_step with u held, D(t) at stage times,
 //! and the simulation's bound on the airship's velocities.
-use crate::boundary::{
-    boundary, try_config, try_handle, try_handle_mut, try_out, try_vec6, write_config, write_display, write_vec6,
-    SizedConfig,
-};
-use crate::config_error::{report, strato_config_error};
-use crate::handle::{self, Castable, Memory};
+use crate::boundary::{boundary, try_vec6, write_config, SizedConfig};
+use crate::config_error::strato_config_error;
+use crate::handle::{self, Castable, Configured, Memory};
 use crate::model::strato_model_params;
 use crate::status::strato_status;
 use core::ffi::{c_char, c_void};
@@ -111,6 +108,45 @@ impl Castable for strato_airship {
     type RustType = SimulatedAirship;
 }
 
+impl Configured for strato_airship {
+    type Config = strato_airship_config;
+    /// The airship `config` describes.
+    fn build(config: &strato_airship_config) -> Result<SimulatedAirship, ConfigError> {
+        let (plant, initial, max_step) = config.validated()?;
+        Ok(SimulatedAirship { plant, initial, state: initial, max_step, last_error: None })
+    }
+}
+
+impl SimulatedAirship {
+    /// Advances from t by h with u held; the state changes only if the step is accepted.
+    fn step(&mut self, t: f64, u: &Vector6, h: f64) -> Result<(), strato_status> {
+        let advanced = self.plant.advance(t, &self.state, u, h, self.max_step).and_then(|next| {
+            next.check_bounds()?;
+            Ok(next)
+        });
+        match advanced {
+            Ok(next) => {
+                self.state = next;
+                self.last_error = None;
+                Ok(())
+            }
+            Err(e) => {
+                self.last_error = Some(e);
+                Err(e.into())
+            }
+        }
+    }
+
+    /// The further constant disturbance, if finite.
+    fn set_extra_disturbance(&mut self, d: Vector6) -> Result<(), strato_status> {
+        if !d.iter().all(|x| x.is_finite()) {
+            return Err(strato_status::NonFiniteInput);
+        }
+        self.plant.extra = d;
+        Ok(())
+    }
+}
+
 /// Bytes of caller storage that hold one airship on every supported target
 /// (`strato_airship_storage_size()` gives this target's exact need).
 pub const STRATO_AIRSHIP_STORAGE_SIZE: usize = 1536;
@@ -149,26 +185,6 @@ pub extern "C" fn strato_airship_config_size() -> usize {
     boundary! { core::mem::size_of::<strato_airship_config>() }
 }
 
-/// The airship `config` describes; a refusal is reported to `error` (if not NULL).
-///
-/// # Safety
-/// `error` is NULL or writable.
-unsafe fn build(
-    config: &strato_airship_config,
-    error: *mut strato_config_error,
-) -> Result<SimulatedAirship, strato_status> {
-    match config.validated() {
-        Ok((plant, initial, max_step)) => {
-            Ok(SimulatedAirship { plant, initial, state: initial, max_step, last_error: None })
-        }
-        Err(refusal) => {
-            // SAFETY: error is NULL or writable by contract.
-            unsafe { report(error, &refusal) };
-            Err(strato_status::InvalidConfig)
-        }
-    }
-}
-
 /// Builds an airship from `config` on the heap (hosted library only).
 /// `STRATO_STATUS_VERSION_MISMATCH` (nothing written) when `config->size` is not this library's
 /// size of the struct. On `STRATO_STATUS_INVALID_CONFIG`, `*error` (if not NULL) names the field,
@@ -187,9 +203,8 @@ pub unsafe extern "C" fn strato_airship_new(
     error: *mut strato_config_error,
 ) -> strato_status {
     boundary! {
-        let config = try_config!(config);
-        // SAFETY: out and error are NULL or writable by contract.
-        unsafe { handle::create(Memory::Heap, out, || build(config, error)) }
+        // SAFETY: config, out and error as the caller guarantees.
+        unsafe { handle::create_configured(Memory::Heap, config, out, error) }
     }
 }
 
@@ -212,9 +227,8 @@ pub unsafe extern "C" fn strato_airship_init(
     error: *mut strato_config_error,
 ) -> strato_status {
     boundary! {
-        let config = try_config!(config);
-        // SAFETY: storage, out and error as the caller guarantees.
-        unsafe { handle::create(Memory::Caller { storage, size }, out, || build(config, error)) }
+        // SAFETY: storage, config, out and error as the caller guarantees.
+        unsafe { handle::create_configured(Memory::Caller { storage, size }, config, out, error) }
     }
 }
 
@@ -232,10 +246,7 @@ pub extern "C" fn strato_airship_storage_size() -> usize {
 /// `a` is NULL or a live handle, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_free(a: *mut strato_airship) {
-    boundary! {
-        // SAFETY: NULL or a live handle by contract.
-        unsafe { handle::free(a) }
-    }
+    boundary! { unsafe { handle::free(a) } }
 }
 
 /// Back to the initial state (the extra disturbance is kept).
@@ -247,10 +258,14 @@ pub unsafe extern "C" fn strato_airship_free(a: *mut strato_airship) {
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_reset(a: *mut strato_airship) -> strato_status {
     boundary! {
-        let a = try_handle_mut!(a);
-        a.state = a.initial;
-        a.last_error = None;
-        strato_status::Ok
+        // SAFETY: NULL or a live handle by contract.
+        unsafe {
+            handle::update(a, |a| {
+                a.state = a.initial;
+                a.last_error = None;
+                Ok(())
+            })
+        }
     }
 }
 
@@ -266,23 +281,9 @@ pub unsafe extern "C" fn strato_airship_reset(a: *mut strato_airship) -> strato_
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_step(a: *mut strato_airship, t: f64, u: *const f64, h: f64) -> strato_status {
     boundary! {
-        let a = try_handle_mut!(a);
         let u = try_vec6!(u);
-        let advanced = a.plant.advance(t, &a.state, &u, h, a.max_step).and_then(|next| {
-            next.check_bounds()?;
-            Ok(next)
-        });
-        match advanced {
-            Ok(next) => {
-                a.state = next;
-                a.last_error = None;
-                strato_status::Ok
-            }
-            Err(e) => {
-                a.last_error = Some(e);
-                e.into()
-            }
-        }
+        // SAFETY: NULL or a live handle by contract.
+        unsafe { handle::update(a, |a| a.step(t, &u, h)) }
     }
 }
 
@@ -296,13 +297,9 @@ pub unsafe extern "C" fn strato_airship_step(a: *mut strato_airship, t: f64, u: 
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_set_extra_disturbance(a: *mut strato_airship, d: *const f64) -> strato_status {
     boundary! {
-        let a = try_handle_mut!(a);
         let d = try_vec6!(d);
-        if !d.iter().all(|x| x.is_finite()) {
-            return strato_status::NonFiniteInput;
-        }
-        a.plant.extra = d;
-        strato_status::Ok
+        // SAFETY: NULL or a live handle by contract.
+        unsafe { handle::update(a, |a| a.set_extra_disturbance(d)) }
     }
 }
 
@@ -314,13 +311,7 @@ pub unsafe extern "C" fn strato_airship_set_extra_disturbance(a: *mut strato_air
 /// `a` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_x1(a: *const strato_airship, out: *mut f64) -> strato_status {
-    boundary! {
-        let a = try_handle!(a);
-        let out = try_out!(out);
-        // SAFETY: checked non-NULL; 6 writable doubles by contract.
-        unsafe { write_vec6(out, &a.state.x1) };
-        strato_status::Ok
-    }
+    boundary! { unsafe { handle::query(a, out, |a| Ok(a.state.x1)) } }
 }
 
 /// Body velocities nu = (u, v, w, p, q, r), 6 doubles.
@@ -331,13 +322,7 @@ pub unsafe extern "C" fn strato_airship_x1(a: *const strato_airship, out: *mut f
 /// `a` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_nu(a: *const strato_airship, out: *mut f64) -> strato_status {
-    boundary! {
-        let a = try_handle!(a);
-        let out = try_out!(out);
-        // SAFETY: checked non-NULL; 6 writable doubles by contract.
-        unsafe { write_vec6(out, &a.state.nu) };
-        strato_status::Ok
-    }
+    boundary! { unsafe { handle::query(a, out, |a| Ok(a.state.nu)) } }
 }
 
 /// x2 = x1_dot = R nu, 6 doubles (`STRATO_STATUS_SINGULAR_ATTITUDE` at |theta| near 90 deg).
@@ -348,18 +333,7 @@ pub unsafe extern "C" fn strato_airship_nu(a: *const strato_airship, out: *mut f
 /// `a` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_airship_x2(a: *const strato_airship, out: *mut f64) -> strato_status {
-    boundary! {
-        let a = try_handle!(a);
-        let out = try_out!(out);
-        match a.state.x2() {
-            Ok(x2) => {
-                // SAFETY: checked non-NULL; 6 writable doubles by contract.
-                unsafe { write_vec6(out, &x2) };
-                strato_status::Ok
-            }
-            Err(e) => e.into(),
-        }
-    }
+    boundary! { unsafe { handle::query(a, out, |a| a.state.x2().map_err(strato_status::from)) } }
 }
 
 /// Writes why the last refused step was refused, NUL-terminated and truncated to `len` bytes;
@@ -375,11 +349,5 @@ pub unsafe extern "C" fn strato_airship_last_error(
     buf: *mut c_char,
     len: usize,
 ) -> strato_status {
-    boundary! {
-        let a = try_handle!(a);
-        let buf = try_out!(buf);
-        // SAFETY: checked non-NULL; len writable bytes by contract.
-        unsafe { write_display::<256>(buf, len, a.last_error.as_ref().map(|e| e as &dyn core::fmt::Display)) };
-        strato_status::Ok
-    }
+    boundary! { unsafe { handle::query_text::<_, _, 256>(a, buf, len, |a| Ok(a.last_error)) } }
 }

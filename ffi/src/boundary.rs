@@ -57,44 +57,20 @@ macro_rules! boundary {
     }};
 }
 
+/// The value of an `Ok`, or return the status of an `Err` from the guarded function.
+macro_rules! try_status {
+    ($result:expr) => {
+        match $result {
+            Ok(value) => value,
+            Err(status) => return status,
+        }
+    };
+}
+
 /// `&T` from a `*const T` (not a handle), or return `STRATO_STATUS_NULL_ARGUMENT`.
 macro_rules! try_ref {
     ($ptr:expr) => {
-        match unsafe { $ptr.as_ref() } {
-            Some(r) => r,
-            None => return $crate::status::strato_status::NullArgument,
-        }
-    };
-}
-
-/// The value behind a handle pointer (see [`crate::handle`]), or return
-/// `STRATO_STATUS_NULL_ARGUMENT`.
-macro_rules! try_handle {
-    ($ptr:expr) => {
-        match unsafe { $crate::handle::get($ptr) } {
-            Some(r) => r,
-            None => return $crate::status::strato_status::NullArgument,
-        }
-    };
-}
-
-/// The value behind a handle pointer, mutably, or return `STRATO_STATUS_NULL_ARGUMENT`.
-macro_rules! try_handle_mut {
-    ($ptr:expr) => {
-        match unsafe { $crate::handle::get_mut($ptr) } {
-            Some(r) => r,
-            None => return $crate::status::strato_status::NullArgument,
-        }
-    };
-}
-
-/// The six doubles behind a `const double *`, or return `STRATO_STATUS_NULL_ARGUMENT`.
-macro_rules! try_vec6 {
-    ($ptr:expr) => {
-        match unsafe { $crate::boundary::read_vec6($ptr) } {
-            Some(v) => v,
-            None => return $crate::status::strato_status::NullArgument,
-        }
+        $crate::boundary::try_status!($crate::boundary::non_null(unsafe { $ptr.as_ref() }))
     };
 }
 
@@ -110,18 +86,43 @@ macro_rules! try_out {
     }};
 }
 
+/// The value behind a handle pointer (see [`crate::handle`]), or return
+/// `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_handle {
+    ($ptr:expr) => {
+        $crate::boundary::try_status!($crate::boundary::non_null(unsafe { $crate::handle::get($ptr) }))
+    };
+}
+
 /// `&T` from a `*const T` to a config struct (see [`config_ref`]), or return
 /// `STRATO_STATUS_NULL_ARGUMENT` / `STRATO_STATUS_VERSION_MISMATCH`.
 macro_rules! try_config {
     ($ptr:expr) => {
-        match unsafe { $crate::boundary::config_ref($ptr) } {
-            Ok(r) => r,
-            Err(status) => return status,
-        }
+        $crate::boundary::try_status!(unsafe { $crate::boundary::config_ref($ptr) })
     };
 }
 
-pub(crate) use {boundary, try_config, try_handle, try_handle_mut, try_out, try_ref, try_vec6};
+/// The value behind a handle pointer, mutably, or return `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_handle_mut {
+    ($ptr:expr) => {
+        $crate::boundary::try_status!($crate::boundary::non_null(unsafe { $crate::handle::get_mut($ptr) }))
+    };
+}
+
+/// The six doubles behind a `const double *`, or return `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_vec6 {
+    ($ptr:expr) => {
+        $crate::boundary::try_status!($crate::boundary::non_null(unsafe { $crate::boundary::read_vec6($ptr) }))
+    };
+}
+
+/// What a NULL pointer (a `None` from reading it) is refused with.
+#[inline]
+pub(crate) fn non_null<T>(value: Option<T>) -> Result<T, crate::status::strato_status> {
+    value.ok_or(crate::status::strato_status::NullArgument)
+}
+
+pub(crate) use {boundary, try_config, try_handle, try_handle_mut, try_out, try_ref, try_status, try_vec6};
 
 /// A config struct whose first field is `size: u32`, the `sizeof` of the struct its header
 /// declares (the versioning rule of strato.h).
@@ -195,6 +196,53 @@ pub(crate) unsafe fn write_vec6(p: *mut f64, v: &strato_core::Vector6) {
     let a: [f64; 6] = (*v).into();
     // SAFETY: the caller checked p for NULL and guarantees room for six doubles.
     unsafe { core::ptr::write(p as *mut [f64; 6], a) };
+}
+
+/// A value an exported function writes through an out-pointer of type `*mut Target`.
+pub(crate) trait Output {
+    /// What the out-pointer points to.
+    type Target;
+    /// Writes the value.
+    ///
+    /// # Safety
+    /// `p` is non-NULL and writable (six doubles for a vector).
+    unsafe fn write_to(self, p: *mut Self::Target);
+}
+
+impl Output for strato_core::Vector6 {
+    type Target = f64;
+    unsafe fn write_to(self, p: *mut f64) {
+        // SAFETY: as the caller guarantees.
+        unsafe { write_vec6(p, &self) }
+    }
+}
+
+/// Plain values, written as they are.
+macro_rules! plain_output {
+    ($($t:ty),*) => {$(
+        impl Output for $t {
+            type Target = Self;
+            unsafe fn write_to(self, p: *mut Self) {
+                // SAFETY: as the caller guarantees.
+                unsafe { p.write(self) }
+            }
+        }
+    )*};
+}
+plain_output!(f64, i32, crate::metrics::strato_metrics);
+
+/// Writes `value` to `out` if it is one; the status of the outcome.
+///
+/// # Safety
+/// `out` is non-NULL and writable.
+pub(crate) unsafe fn write_on_success<T: Output>(
+    out: *mut T::Target,
+    value: Result<T, crate::status::strato_status>,
+) -> crate::status::strato_status {
+    let value = try_status!(value);
+    // SAFETY: as the caller guarantees.
+    unsafe { value.write_to(out) };
+    crate::status::strato_status::Ok
 }
 
 /// Writes a NUL-terminated copy of `text`, truncated to fit `len` bytes (nothing if `len` is 0).

@@ -3,15 +3,16 @@
 //! the prediction over the interval in substeps of at most max_step), so a C loop reproduces the
 //! native `sampled` simulation bit for bit; core refuses atomically, and this boundary only
 //! translates, keeps what the accessors report, and remembers why the last call was refused.
-use crate::boundary::{boundary, try_config, try_handle, try_handle_mut, try_out, try_vec6, write_display, write_vec6};
-use crate::config_error::{report, strato_config_error};
+use crate::boundary::{boundary, try_vec6};
+use crate::config_error::strato_config_error;
 use crate::controller_config::strato_controller_config;
-use crate::handle::{self, Castable, Memory};
+use crate::handle::{self, Castable, Configured, Memory};
 use crate::status::strato_status;
 use core::ffi::{c_char, c_void};
 use strato_core::discrete_observer::MAX_SAMPLE_TIME;
 use strato_core::{
-    ObserverKind, ReferencePoint, ReferenceSource, SampledReference, StepError, TrackingController, Vector6,
+    ConfigError, ObserverKind, ReferencePoint, ReferenceSource, SampledReference, StepError, TrackingController,
+    Vector6,
 };
 
 /// A running controller, opaque to C. Make one with `strato_controller_new` (on the heap) or
@@ -64,10 +65,21 @@ struct LastSample {
     restarted: bool,
 }
 
+impl Configured for strato_controller {
+    type Config = strato_controller_config;
+    /// The controller `config` describes, validated completely by core.
+    fn build(config: &strato_controller_config) -> Result<Controller, ConfigError> {
+        let (cfg, reference, sample_time) = config.validated()?;
+        let inner = TrackingController::with_reference(&cfg, reference)?;
+        Ok(Controller { inner, sample_time, last: None, last_error: None })
+    }
+}
+
 impl Controller {
-    /// One sample at (t, y) held for h: core's step, nothing else.
-    fn step(&mut self, t: f64, y: &Vector6, h: f64) -> Result<Vector6, StepError> {
-        match self.inner.step(t, y, h) {
+    /// One sample at (t, y) held for h (the configured sample time if None): core's step,
+    /// nothing else.
+    fn step(&mut self, t: f64, y: &Vector6, h: Option<f64>) -> Result<Vector6, strato_status> {
+        match self.inner.step(t, y, h.unwrap_or(self.sample_time)) {
             Ok(out) => {
                 self.last =
                     Some(LastSample { e1: out.e1, s: out.s, u_raw: out.u_raw, u: out.u, restarted: out.restarted });
@@ -76,8 +88,39 @@ impl Controller {
             }
             Err(e) => {
                 self.last_error = Some(e);
-                Err(e)
+                Err(e.into())
             }
+        }
+    }
+
+    /// Back to a fresh controller.
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.last = None;
+        self.last_error = None;
+    }
+
+    /// The external reference point to follow from now on.
+    fn set_reference(&mut self, point: ReferencePoint) -> Result<(), strato_status> {
+        if !matches!(self.inner.reference(), ReferenceSource::External(_)) {
+            return Err(strato_status::ReferenceNotExternal);
+        }
+        self.inner.set_reference(ReferenceSource::External(SampledReference { point })).map_err(|e| {
+            self.last_error = Some(e);
+            e.into()
+        })
+    }
+
+    /// What the accessors of the last step report, once there was one.
+    fn last(&self) -> Result<LastSample, strato_status> {
+        self.last.ok_or(strato_status::NoSample)
+    }
+
+    /// The longest sample time the configured observer is meant for.
+    fn max_sample_time(&self) -> f64 {
+        match self.inner.config().observer {
+            ObserverKind::Eso => self.inner.eso().max_sample_time(),
+            ObserverKind::Discrete => MAX_SAMPLE_TIME,
         }
     }
 }
@@ -93,40 +136,9 @@ unsafe fn step_body(
     y: *const f64,
     u_out: *mut f64,
 ) -> strato_status {
-    let c = try_handle_mut!(c);
     let y = try_vec6!(y);
-    let u_out = try_out!(u_out);
-    let h = h.unwrap_or(c.sample_time);
-    match c.step(t, &y, h) {
-        Ok(u) => {
-            // SAFETY: checked non-NULL; 6 writable doubles by contract.
-            unsafe { write_vec6(u_out, &u) };
-            strato_status::Ok
-        }
-        Err(e) => e.into(),
-    }
-}
-
-/// The controller `config` describes, validated completely by core; a refusal is reported to
-/// `error` (if not NULL).
-///
-/// # Safety
-/// `error` is NULL or writable.
-unsafe fn build(
-    config: &strato_controller_config,
-    error: *mut strato_config_error,
-) -> Result<Controller, strato_status> {
-    let built = config.validated().and_then(|(cfg, reference, sample_time)| {
-        TrackingController::with_reference(&cfg, reference).map(|inner| (inner, sample_time))
-    });
-    match built {
-        Ok((inner, sample_time)) => Ok(Controller { inner, sample_time, last: None, last_error: None }),
-        Err(refusal) => {
-            // SAFETY: error is NULL or writable by contract.
-            unsafe { report(error, &refusal) };
-            Err(strato_status::InvalidConfig)
-        }
-    }
+    // SAFETY: as the caller guarantees.
+    unsafe { handle::call(c, u_out, |c| c.step(t, &y, h)) }
 }
 
 /// Builds a controller from `config` on the heap (hosted library only). On success `*out` owns
@@ -150,9 +162,8 @@ pub unsafe extern "C" fn strato_controller_new(
     error: *mut strato_config_error,
 ) -> strato_status {
     boundary! {
-        let config = try_config!(config);
-        // SAFETY: out and error are NULL or writable by contract.
-        unsafe { handle::create(Memory::Heap, out, || build(config, error)) }
+        // SAFETY: config, out and error as the caller guarantees.
+        unsafe { handle::create_configured(Memory::Heap, config, out, error) }
     }
 }
 
@@ -177,9 +188,8 @@ pub unsafe extern "C" fn strato_controller_init(
     error: *mut strato_config_error,
 ) -> strato_status {
     boundary! {
-        let config = try_config!(config);
-        // SAFETY: storage, out and error as the caller guarantees.
-        unsafe { handle::create(Memory::Caller { storage, size }, out, || build(config, error)) }
+        // SAFETY: storage, config, out and error as the caller guarantees.
+        unsafe { handle::create_configured(Memory::Caller { storage, size }, config, out, error) }
     }
 }
 
@@ -198,10 +208,7 @@ pub extern "C" fn strato_controller_storage_size() -> usize {
 /// `c` is NULL or a live handle, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_free(c: *mut strato_controller) {
-    boundary! {
-        // SAFETY: NULL or a live handle by contract.
-        unsafe { handle::free(c) }
-    }
+    boundary! { unsafe { handle::free(c) } }
 }
 
 /// Back to the state of a fresh controller (x1_hat is taken from the next measurement). The
@@ -214,11 +221,13 @@ pub unsafe extern "C" fn strato_controller_free(c: *mut strato_controller) {
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_reset(c: *mut strato_controller) -> strato_status {
     boundary! {
-        let c = try_handle_mut!(c);
-        c.inner.reset();
-        c.last = None;
-        c.last_error = None;
-        strato_status::Ok
+        // SAFETY: NULL or a live handle by contract.
+        unsafe {
+            handle::update(c, |c| {
+                c.reset();
+                Ok(())
+            })
+        }
     }
 }
 
@@ -283,17 +292,9 @@ pub unsafe extern "C" fn strato_controller_tracking_error(
     e_out: *mut f64,
 ) -> strato_status {
     boundary! {
-        let c = try_handle!(c);
         let y = try_vec6!(y);
-        let e_out = try_out!(e_out);
-        match c.inner.tracking_error(t, &y) {
-            Ok(e1) => {
-                // SAFETY: checked non-NULL; 6 writable doubles by contract.
-                unsafe { write_vec6(e_out, &e1) };
-                strato_status::Ok
-            }
-            Err(e) => e.into(),
-        }
+        // SAFETY: c and e_out as the caller guarantees.
+        unsafe { handle::query(c, e_out, |c| c.inner.tracking_error(t, &y).map_err(strato_status::from)) }
     }
 }
 
@@ -313,61 +314,9 @@ pub unsafe extern "C" fn strato_controller_set_reference(
     acc: *const f64,
 ) -> strato_status {
     boundary! {
-        let c = try_handle_mut!(c);
         let point = ReferencePoint { pos: try_vec6!(pos), vel: try_vec6!(vel), acc: try_vec6!(acc) };
-        if !matches!(c.inner.reference(), ReferenceSource::External(_)) {
-            return strato_status::ReferenceNotExternal;
-        }
-        match c.inner.set_reference(ReferenceSource::External(SampledReference { point })) {
-            Ok(()) => strato_status::Ok,
-            Err(e) => {
-                c.last_error = Some(e);
-                e.into()
-            }
-        }
-    }
-}
-
-/// Which vector of the controller an accessor reads.
-#[derive(Clone, Copy)]
-enum Quantity {
-    X1Hat,
-    X2Hat,
-    DHat,
-    E1,
-    S,
-    URaw,
-    U,
-}
-
-fn read(c: &Controller, q: Quantity) -> Result<Vector6, strato_status> {
-    let st = c.inner.state();
-    let last = || c.last.ok_or(strato_status::NoSample);
-    Ok(match q {
-        Quantity::X1Hat => st.x1_hat,
-        Quantity::X2Hat => st.x2_hat,
-        Quantity::DHat => st.d_hat,
-        Quantity::E1 => last()?.e1,
-        Quantity::S => last()?.s,
-        Quantity::URaw => last()?.u_raw,
-        Quantity::U => last()?.u,
-    })
-}
-
-/// The accessor body (run inside each accessor's guard): NULL checks, read, write on success.
-///
-/// # Safety
-/// As for the accessors.
-unsafe fn accessor(c: *const strato_controller, out: *mut f64, q: Quantity) -> strato_status {
-    let c = try_handle!(c);
-    let out = try_out!(out);
-    match read(c, q) {
-        Ok(v) => {
-            // SAFETY: checked non-NULL; 6 writable doubles by contract.
-            unsafe { write_vec6(out, &v) };
-            strato_status::Ok
-        }
-        Err(s) => s,
+        // SAFETY: NULL or a live handle by contract.
+        unsafe { handle::update(c, |c| c.set_reference(point)) }
     }
 }
 
@@ -381,7 +330,7 @@ unsafe fn accessor(c: *const strato_controller, out: *mut f64, q: Quantity) -> s
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_x1_hat(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::X1Hat) } }
+    boundary! { unsafe { handle::query(c, out, |c| Ok(c.inner.state().x1_hat)) } }
 }
 
 /// Observer estimate x2_hat of x1_dot (6 doubles) between samples (a priori, as x1_hat).
@@ -392,7 +341,7 @@ pub unsafe extern "C" fn strato_controller_x1_hat(c: *const strato_controller, o
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_x2_hat(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::X2Hat) } }
+    boundary! { unsafe { handle::query(c, out, |c| Ok(c.inner.state().x2_hat)) } }
 }
 
 /// Observer estimate D_hat of the lumped disturbance (6 doubles) between samples (a priori).
@@ -403,7 +352,7 @@ pub unsafe extern "C" fn strato_controller_x2_hat(c: *const strato_controller, o
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_d_hat(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::DHat) } }
+    boundary! { unsafe { handle::query(c, out, |c| Ok(c.inner.state().d_hat)) } }
 }
 
 /// Tracking error e1 = y - x1_d of the last step (6 doubles). `STRATO_STATUS_NO_SAMPLE` before
@@ -415,7 +364,7 @@ pub unsafe extern "C" fn strato_controller_d_hat(c: *const strato_controller, ou
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_e1(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::E1) } }
+    boundary! { unsafe { handle::query(c, out, |c| c.last().map(|l| l.e1)) } }
 }
 
 /// Sliding variable s of the last step (6 doubles). `STRATO_STATUS_NO_SAMPLE` before the first.
@@ -426,7 +375,7 @@ pub unsafe extern "C" fn strato_controller_e1(c: *const strato_controller, out: 
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_s(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::S) } }
+    boundary! { unsafe { handle::query(c, out, |c| c.last().map(|l| l.s)) } }
 }
 
 /// Unsaturated control u of the last step (6 doubles). `STRATO_STATUS_NO_SAMPLE` before the first.
@@ -437,7 +386,7 @@ pub unsafe extern "C" fn strato_controller_s(c: *const strato_controller, out: *
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_u_raw(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::URaw) } }
+    boundary! { unsafe { handle::query(c, out, |c| c.last().map(|l| l.u_raw)) } }
 }
 
 /// Saturated control sat(u) of the last step (6 doubles; what step wrote to u_out).
@@ -448,7 +397,7 @@ pub unsafe extern "C" fn strato_controller_u_raw(c: *const strato_controller, ou
 /// `c` is NULL or a live handle; `out` is NULL or 6 writable doubles.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_u(c: *const strato_controller, out: *mut f64) -> strato_status {
-    boundary! { unsafe { accessor(c, out, Quantity::U) } }
+    boundary! { unsafe { handle::query(c, out, |c| c.last().map(|l| l.u)) } }
 }
 
 /// Writes 1 to `out` when the last accepted step restarted the controller from its measurement,
@@ -463,16 +412,7 @@ pub unsafe extern "C" fn strato_controller_u(c: *const strato_controller, out: *
 /// `c` is NULL or a live handle; `out` is NULL or writable.
 #[no_mangle]
 pub unsafe extern "C" fn strato_controller_restarted(c: *const strato_controller, out: *mut i32) -> strato_status {
-    boundary! {
-        let c = try_handle!(c);
-        let out = try_out!(out);
-        let Some(last) = c.last else {
-            return strato_status::NoSample;
-        };
-        // SAFETY: checked non-NULL; writable by contract.
-        unsafe { out.write(i32::from(last.restarted)) };
-        strato_status::Ok
-    }
+    boundary! { unsafe { handle::query(c, out, |c| c.last().map(|l| i32::from(l.restarted))) } }
 }
 
 /// The longest sample time [s] the configured observer is meant for: h l sample_time <= 0.1
@@ -488,17 +428,7 @@ pub unsafe extern "C" fn strato_controller_max_sample_time(
     c: *const strato_controller,
     out: *mut f64,
 ) -> strato_status {
-    boundary! {
-        let c = try_handle!(c);
-        let out = try_out!(out);
-        let max = match c.inner.config().observer {
-            ObserverKind::Eso => c.inner.eso().max_sample_time(),
-            ObserverKind::Discrete => MAX_SAMPLE_TIME,
-        };
-        // SAFETY: checked non-NULL; writable by contract.
-        unsafe { out.write(max) };
-        strato_status::Ok
-    }
+    boundary! { unsafe { handle::query(c, out, |c| Ok(c.max_sample_time())) } }
 }
 
 /// Writes core's advice on sampling this controller every `h` seconds (e.g. the paper's ESO at
@@ -518,15 +448,14 @@ pub unsafe extern "C" fn strato_controller_sampling_advice(
     len: usize,
 ) -> strato_status {
     boundary! {
-        let c = try_handle!(c);
-        let buf = try_out!(buf);
-        if !(h > 0.0 && h.is_finite()) {
-            return strato_status::InvalidStep;
-        }
-        let advice = c.inner.sampling_advice(h);
-        // SAFETY: checked non-NULL; len writable bytes by contract.
-        unsafe { write_display::<512>(buf, len, advice.as_ref().map(|a| a as &dyn core::fmt::Display)) };
-        strato_status::Ok
+        let advice = |c: &Controller| {
+            if !(h > 0.0 && h.is_finite()) {
+                return Err(strato_status::InvalidStep);
+            }
+            Ok(c.inner.sampling_advice(h))
+        };
+        // SAFETY: c and buf as the caller guarantees.
+        unsafe { handle::query_text::<_, _, 512>(c, buf, len, advice) }
     }
 }
 
@@ -545,11 +474,5 @@ pub unsafe extern "C" fn strato_controller_last_error(
     buf: *mut c_char,
     len: usize,
 ) -> strato_status {
-    boundary! {
-        let c = try_handle!(c);
-        let buf = try_out!(buf);
-        // SAFETY: checked non-NULL; len writable bytes by contract.
-        unsafe { write_display::<256>(buf, len, c.last_error.as_ref().map(|e| e as &dyn core::fmt::Display)) };
-        strato_status::Ok
-    }
+    boundary! { unsafe { handle::query_text::<_, _, 256>(c, buf, len, |c| Ok(c.last_error)) } }
 }

@@ -3,12 +3,11 @@
 //! C struct led by its size (the versioning rule of strato.h). Integer codes (law, observer,
 //! switching, reference source) are checked here, everything else by core.
 use crate::boundary::{boundary, write_config, SizedConfig};
+use crate::mirror::{self, mirror};
 use crate::model::strato_model_params;
 use crate::status::strato_status;
-use strato_core::schema::{self, Parameter};
-use strato_core::{
-    ConfigError, ControllerConfig, Helix, Law, ObserverKind, ReferenceSource, SampledReference, Switching,
-};
+use strato_core::schema;
+use strato_core::{ConfigError, ControllerConfig, Helix, ReferenceSource, SampledReference};
 
 /// Major version of the layout of `strato_controller_config`. Version 2 (this header) added the
 /// leading `size` field, `observer` and `omega_o`; version 1 (libstrato 0.1.0) is refused.
@@ -38,7 +37,7 @@ pub const STRATO_REFERENCE_EXTERNAL: i32 = 2;
 /// The paper's helix: x_d = R sin(wt), y_d = R cos(wt), z_d = -c t - altitude, psi_d = -w t.
 #[allow(non_camel_case_types)]
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct strato_helix {
     /// Radius R [m] (500).
     pub radius: f64,
@@ -55,7 +54,7 @@ pub struct strato_helix {
 /// Layout version 2 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with version 1.
 #[allow(non_camel_case_types)]
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct strato_controller_config {
     /// sizeof(strato_controller_config) of the header the program was compiled with; set by
     /// strato_controller_config_default, checked by the constructors. Do not change it.
@@ -138,99 +137,84 @@ unsafe impl SizedConfig for strato_controller_config {}
 /// The sample time of the paper's scenario [s].
 const DEFAULT_SAMPLE_TIME: f64 = 1e-3;
 
+mirror!(
+    strato_controller_config,
+    ControllerConfig,
+    schema::controller_parameters(),
+    [
+        law,
+        observer,
+        omega_o,
+        l,
+        h,
+        a1,
+        a2,
+        a3,
+        k1,
+        k2,
+        r1,
+        r2,
+        c1,
+        c2,
+        rho_s,
+        eta,
+        switching,
+        boundary_layer,
+        u_max,
+        u_min,
+        max_step,
+        x2_hat0,
+        d_hat0,
+    ]
+);
+
+impl From<Helix> for strato_helix {
+    fn from(Helix { radius, omega, climb_rate, altitude }: Helix) -> Self {
+        Self { radius, omega, climb_rate, altitude }
+    }
+}
+
 impl strato_controller_config {
     /// The spec's defaults (docs/control.md; paper Table 1) with the discrete observer, following
     /// the paper's helix at 1 kHz.
     pub fn spec_default() -> Self {
         let c = ControllerConfig::default();
-        let h = Helix::default();
-        Self {
+        let mut out = Self {
             size: Self::SIZE,
-            law: c.law.code(),
-            observer: c.observer.code(),
-            omega_o: c.omega_o,
-            l: c.l,
-            h: c.h,
-            a1: c.a1,
-            a2: c.a2,
-            a3: c.a3,
-            k1: c.k1,
-            k2: c.k2,
-            r1: c.r1,
-            r2: c.r2,
-            c1: c.c1,
-            c2: c.c2,
-            rho_s: c.rho_s,
-            eta: c.eta,
-            switching: c.switching.code(),
-            boundary_layer: c.boundary_layer,
-            u_max: c.u_max,
-            u_min: c.u_min,
             sample_time: DEFAULT_SAMPLE_TIME,
-            max_step: c.max_step,
             reference_source: STRATO_REFERENCE_HELIX,
-            helix: strato_helix { radius: h.radius, omega: h.omega, climb_rate: h.climb_rate, altitude: h.altitude },
+            helix: Helix::default().into(),
             nominal: c.nominal.into(),
-            x2_hat0: c.x2_hat0,
-            d_hat0: c.d_hat0,
-        }
+            ..Self::default()
+        };
+        mirror::export(&c, &mut out);
+        out
     }
 
     /// The core configuration and reference, with the codes and the sample time checked (the
     /// codes' allowed values are core's table's). The gains themselves are validated by core
     /// when the controller is built.
     pub(crate) fn validated(&self) -> Result<(ControllerConfig, ReferenceSource, f64), ConfigError> {
-        let law = code("law", self.law, Law::from_code)?;
-        let observer = code("observer", self.observer, ObserverKind::from_code)?;
-        let switching = code("switching", self.switching, Switching::from_code)?;
+        let mut config = ControllerConfig { nominal: self.nominal.into(), ..ControllerConfig::default() };
+        mirror::import(self, &mut config)?;
         if !(self.sample_time > 0.0 && self.sample_time.is_finite()) {
             return Err(ConfigError::new("sample_time", self.sample_time, "sample_time > 0 and finite"));
         }
         let reference = match self.reference_source {
             STRATO_REFERENCE_HELIX => {
-                let h = self.helix;
+                let strato_helix { radius, omega, climb_rate, altitude } = self.helix;
+                let helix = Helix { radius, omega, climb_rate, altitude };
                 for (name, v) in
-                    [("radius", h.radius), ("omega", h.omega), ("climb_rate", h.climb_rate), ("altitude", h.altitude)]
+                    [("radius", radius), ("omega", omega), ("climb_rate", climb_rate), ("altitude", altitude)]
                 {
                     if !v.is_finite() {
                         return Err(ConfigError::new(name, v, "a finite number").in_section("helix"));
                     }
                 }
-                ReferenceSource::Helix(Helix {
-                    radius: h.radius,
-                    omega: h.omega,
-                    climb_rate: h.climb_rate,
-                    altitude: h.altitude,
-                })
+                ReferenceSource::Helix(helix)
             }
             STRATO_REFERENCE_EXTERNAL => ReferenceSource::External(SampledReference::default()),
             other => return Err(ConfigError::new("reference_source", other as f64, REFERENCE_SOURCE_ALLOWED)),
-        };
-        let config = ControllerConfig {
-            law,
-            observer,
-            omega_o: self.omega_o,
-            l: self.l,
-            h: self.h,
-            a1: self.a1,
-            a2: self.a2,
-            a3: self.a3,
-            k1: self.k1,
-            k2: self.k2,
-            r1: self.r1,
-            r2: self.r2,
-            c1: self.c1,
-            c2: self.c2,
-            rho_s: self.rho_s,
-            eta: self.eta,
-            switching,
-            boundary_layer: self.boundary_layer,
-            u_max: self.u_max,
-            u_min: self.u_min,
-            max_step: self.max_step,
-            nominal: self.nominal.into(),
-            x2_hat0: self.x2_hat0,
-            d_hat0: self.d_hat0,
         };
         Ok((config, reference, self.sample_time))
     }
@@ -239,16 +223,6 @@ impl strato_controller_config {
 /// The allowed values of `reference_source`, in the words of core's `schema::REFERENCE_SOURCE_CODES`
 /// (a test compares them).
 pub(crate) const REFERENCE_SOURCE_ALLOWED: &str = "1 (helix) or 2 (external)";
-
-/// Core's table entry of a controller setting.
-fn parameter(key: &str) -> Option<&'static Parameter<ControllerConfig>> {
-    schema::find(&schema::CONTROLLER, key)
-}
-
-/// The value of code field `key`, or core's refusal naming the field, the value and the codes.
-fn code<T>(key: &'static str, value: i32, from_code: fn(i32) -> Option<T>) -> Result<T, ConfigError> {
-    from_code(value).ok_or_else(|| ConfigError::new(key, value as f64, parameter(key).map_or("", |p| p.allowed)))
-}
 
 /// Fills `out` with the spec's defaults: BNFTSMC, the discrete observer with omega_o = 20 rad/s
 /// on every channel, paper gains and limits, the strato80 nominal model, the paper's helix,
@@ -281,6 +255,14 @@ pub extern "C" fn strato_controller_config_size() -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use strato_core::ObserverKind;
+
+    #[test]
+    fn every_setting_round_trips() {
+        // Each setting must reach core as the C caller wrote it, or a C controller would
+        // silently run other gains than the ones configured.
+        crate::mirror::tests::round_trips::<strato_controller_config>(ControllerConfig::default());
+    }
 
     #[test]
     fn defaults_are_the_core_defaults() {

@@ -3,10 +3,15 @@
 //! behind it. A handle's memory is either the heap (`strato_*_new`, hosted builds only) or
 //! storage the caller provides (`strato_*_init`, every build, the only kind without std);
 //! `strato_*_free` releases either. The exported functions of each handle are one-line calls
-//! into the generic functions here, so no handle has its own allocation or NULL-check code.
+//! into the generic functions here ([`create_configured`], [`free`], [`query`], [`call`],
+//! [`update`], [`query_text`]), so no handle has its own allocation, NULL-check or
+//! write-on-success code.
+use crate::boundary::{try_config, try_handle, try_handle_mut, try_out, write_display, Output, SizedConfig};
+use crate::config_error::{report, strato_config_error};
 use crate::status::strato_status;
-use core::ffi::c_void;
+use core::ffi::{c_char, c_void};
 use core::mem::{align_of, size_of};
+use strato_core::ConfigError;
 
 /// An opaque C handle type and the Rust value a pointer to it stands for.
 pub(crate) trait Castable {
@@ -98,6 +103,39 @@ pub(crate) unsafe fn create<C: Castable>(
     strato_status::Ok
 }
 
+/// A handle built from a config struct led by its size (`strato_controller`, `strato_airship`).
+pub(crate) trait Configured: Castable {
+    /// The config struct.
+    type Config: SizedConfig;
+    /// The value `config` describes, or core's refusal.
+    fn build(config: &Self::Config) -> Result<Self::RustType, ConfigError>;
+}
+
+/// The body of `strato_*_new` and `strato_*_init` for a configured handle: the config checked
+/// (NULL, then its size), then [`create`]; a refusal is reported to `error` (if not NULL) and
+/// returns `STRATO_STATUS_INVALID_CONFIG`.
+///
+/// # Safety
+/// `config` as [`crate::boundary::config_ref`] requires; `out` and `error` are NULL or writable;
+/// `memory` as for [`create`].
+pub(crate) unsafe fn create_configured<C: Configured>(
+    memory: Memory,
+    config: *const C::Config,
+    out: *mut *mut C,
+    error: *mut strato_config_error,
+) -> strato_status {
+    let config = try_config!(config);
+    let build = || {
+        C::build(config).map_err(|refusal| {
+            // SAFETY: error is NULL or writable by contract.
+            unsafe { report(error, &refusal) };
+            strato_status::InvalidConfig
+        })
+    };
+    // SAFETY: as the caller guarantees.
+    unsafe { create(memory, out, build) }
+}
+
 /// Ends a handle made by [`create`]; NULL does nothing.
 ///
 /// # Safety
@@ -135,6 +173,70 @@ pub(crate) unsafe fn get<'a, C: Castable>(p: *const C) -> Option<&'a C::RustType
 pub(crate) unsafe fn get_mut<'a, C: Castable>(p: *mut C) -> Option<&'a mut C::RustType> {
     // SAFETY: a live handle points to an initialised Slot, used only by this call.
     unsafe { (p as *mut Slot<C::RustType>).as_mut() }.map(|s| &mut s.value)
+}
+
+/// The body of a read-only query: the handle and `out` checked for NULL, then `read`, then
+/// `*out` written on success only.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `out` is NULL or writable (six doubles for a vector).
+pub(crate) unsafe fn query<C: Castable, T: Output>(
+    h: *const C,
+    out: *mut T::Target,
+    read: impl FnOnce(&C::RustType) -> Result<T, strato_status>,
+) -> strato_status {
+    let value = try_handle!(h);
+    let out = try_out!(out);
+    // SAFETY: checked non-NULL; writable by contract.
+    unsafe { crate::boundary::write_on_success(out, read(value)) }
+}
+
+/// The body of a call that changes the handle and writes a result: as [`query`], with `out`
+/// checked before `f` runs, so that a NULL `out` changes nothing.
+///
+/// # Safety
+/// `h` is NULL or a live handle used by no one else during the call; `out` as for [`query`].
+pub(crate) unsafe fn call<C: Castable, T: Output>(
+    h: *mut C,
+    out: *mut T::Target,
+    f: impl FnOnce(&mut C::RustType) -> Result<T, strato_status>,
+) -> strato_status {
+    let value = try_handle_mut!(h);
+    let out = try_out!(out);
+    // SAFETY: checked non-NULL; writable by contract.
+    unsafe { crate::boundary::write_on_success(out, f(value)) }
+}
+
+/// The body of a call that changes the handle and writes nothing.
+///
+/// # Safety
+/// `h` is NULL or a live handle used by no one else during the call.
+pub(crate) unsafe fn update<C: Castable>(
+    h: *mut C,
+    f: impl FnOnce(&mut C::RustType) -> Result<(), strato_status>,
+) -> strato_status {
+    let value = try_handle_mut!(h);
+    f(value).err().unwrap_or(strato_status::Ok)
+}
+
+/// The body of a text query: the handle and `buf` checked for NULL, then `read`, then the text
+/// (at most N bytes; "" for None) written NUL-terminated and truncated to `len` bytes, on
+/// success only.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `buf` is NULL or `len` writable bytes.
+pub(crate) unsafe fn query_text<C: Castable, T: core::fmt::Display, const N: usize>(
+    h: *const C,
+    buf: *mut c_char,
+    len: usize,
+    read: impl FnOnce(&C::RustType) -> Result<Option<T>, strato_status>,
+) -> strato_status {
+    let value = try_handle!(h);
+    let buf = try_out!(buf);
+    let text = crate::boundary::try_status!(read(value));
+    // SAFETY: checked non-NULL; len writable bytes by contract.
+    unsafe { write_display::<N>(buf, len, text.as_ref().map(|t| t as &dyn core::fmt::Display)) };
+    strato_status::Ok
 }
 
 #[cfg(test)]

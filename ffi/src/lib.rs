@@ -26,6 +26,7 @@
 
 mod boundary;
 mod handle;
+mod mirror;
 
 pub mod airship;
 pub mod config_error;

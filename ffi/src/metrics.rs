@@ -1,10 +1,10 @@
 //! `strato_metrics_accumulator` and `strato_metrics`: core's performance metrics (docs/scenario.md,
 //! "Metrics") so that a C loop reports exactly the numbers `strato simulate --json` prints.
-use crate::boundary::{boundary, try_handle, try_handle_mut, try_out, try_vec6};
+use crate::boundary::{boundary, try_vec6};
 use crate::handle::{self, Castable, Memory};
 use crate::status::strato_status;
 use core::ffi::c_void;
-use strato_core::{Metrics, MetricsAccumulator};
+use strato_core::{Metrics, MetricsAccumulator, Vector6};
 
 /// The metrics of one run (the keys of `strato simulate --json`).
 #[allow(non_camel_case_types)]
@@ -80,12 +80,52 @@ pub struct strato_metrics_storage {
     pub words: [u64; STRATO_METRICS_STORAGE_WORDS],
 }
 
+/// `STRATO_STATUS_INVALID_STEP` unless `dt` > 0 and finite.
+fn check_interval(dt: f64) -> Result<(), strato_status> {
+    if dt > 0.0 && dt.is_finite() {
+        Ok(())
+    } else {
+        Err(strato_status::InvalidStep)
+    }
+}
+
 /// The accumulator for samples `dt` apart.
 fn build(dt: f64) -> Result<MetricsAccumulator, strato_status> {
-    if !(dt > 0.0 && dt.is_finite()) {
-        return Err(strato_status::InvalidStep);
-    }
+    check_interval(dt)?;
     Ok(MetricsAccumulator::new(dt))
+}
+
+/// The body of both record functions (run inside their guards): the sample held for `dt`, or
+/// for the accumulator's own interval when None.
+///
+/// # Safety
+/// As for `strato_metrics_record_over`.
+unsafe fn record_body(
+    m: *mut strato_metrics_accumulator,
+    t: f64,
+    dt: Option<f64>,
+    e1: *const f64,
+    u: *const f64,
+) -> strato_status {
+    let e1 = try_vec6!(e1);
+    let u = try_vec6!(u);
+    let record = |m: &mut MetricsAccumulator| {
+        dt.map_or(Ok(()), check_interval)?;
+        if !(t.is_finite() && all_finite(&e1) && all_finite(&u)) {
+            return Err(strato_status::NonFiniteInput);
+        }
+        match dt {
+            Some(dt) => m.record_over(t, dt, &e1, &u),
+            None => m.record(t, &e1, &u),
+        }
+        Ok(())
+    };
+    // SAFETY: NULL or a live handle by contract.
+    unsafe { handle::update(m, record) }
+}
+
+fn all_finite(v: &Vector6) -> bool {
+    v.iter().all(|x| x.is_finite())
 }
 
 /// A new accumulator for samples `dt` seconds apart, on the heap (hosted library only).
@@ -141,10 +181,7 @@ pub extern "C" fn strato_metrics_storage_size() -> usize {
 /// `m` is NULL or a live handle, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn strato_metrics_free(m: *mut strato_metrics_accumulator) {
-    boundary! {
-        // SAFETY: NULL or a live handle by contract.
-        unsafe { handle::free(m) }
-    }
+    boundary! { unsafe { handle::free(m) } }
 }
 
 /// Adds the sample at time `t` with tracking error `e1` and applied input `u` (6 doubles each;
@@ -162,16 +199,7 @@ pub unsafe extern "C" fn strato_metrics_record(
     e1: *const f64,
     u: *const f64,
 ) -> strato_status {
-    boundary! {
-        let m = try_handle_mut!(m);
-        let e1 = try_vec6!(e1);
-        let u = try_vec6!(u);
-        if !(t.is_finite() && e1.iter().chain(u.iter()).all(|x| x.is_finite())) {
-            return strato_status::NonFiniteInput;
-        }
-        m.record(t, &e1, &u);
-        strato_status::Ok
-    }
+    boundary! { unsafe { record_body(m, t, None, e1, u) } }
 }
 
 /// Adds the sample at time `t` held for `dt` seconds (a loop whose sample time varies, driven
@@ -190,19 +218,7 @@ pub unsafe extern "C" fn strato_metrics_record_over(
     e1: *const f64,
     u: *const f64,
 ) -> strato_status {
-    boundary! {
-        let m = try_handle_mut!(m);
-        let e1 = try_vec6!(e1);
-        let u = try_vec6!(u);
-        if !(dt > 0.0 && dt.is_finite()) {
-            return strato_status::InvalidStep;
-        }
-        if !(t.is_finite() && e1.iter().chain(u.iter()).all(|x| x.is_finite())) {
-            return strato_status::NonFiniteInput;
-        }
-        m.record_over(t, dt, &e1, &u);
-        strato_status::Ok
-    }
+    boundary! { unsafe { record_body(m, t, Some(dt), e1, u) } }
 }
 
 /// The metrics at the end time `t_end` with the final error `e_final` (6 doubles; the error at
@@ -221,14 +237,14 @@ pub unsafe extern "C" fn strato_metrics_finish(
     out: *mut strato_metrics,
 ) -> strato_status {
     boundary! {
-        let m = try_handle!(m);
         let e = try_vec6!(e_final);
-        let out = try_out!(out);
-        if !(t_end.is_finite() && e.iter().all(|x| x.is_finite())) {
-            return strato_status::NonFiniteInput;
-        }
-        // SAFETY: checked non-NULL; writable by contract.
-        unsafe { out.write(m.finish(t_end, &e).into()) };
-        strato_status::Ok
+        let finish = |m: &MetricsAccumulator| {
+            if !(t_end.is_finite() && all_finite(&e)) {
+                return Err(strato_status::NonFiniteInput);
+            }
+            Ok(strato_metrics::from(m.finish(t_end, &e)))
+        };
+        // SAFETY: m and out as the caller guarantees.
+        unsafe { handle::query(m, out, finish) }
     }
 }

@@ -1,15 +1,16 @@
 //! `strato_model_params`: the 21 physical parameters of the airship (docs/model.md), named as in the
 //! scenario file and the FMU, and `strato_model_preset` to fill them from a named preset.
 use crate::boundary::{boundary, try_out, try_ref};
+use crate::mirror::{self, mirror};
 use crate::status::strato_status;
 use core::ffi::{c_char, CStr};
-use strato_core::{ModelParams, Preset};
+use strato_core::{schema, ModelParams, Preset};
 
 /// Physical parameters of the airship, SI units (docs/model.md, "Parameters"). The field
 /// comments are core's parameter table's words (`tests/schema_docs.rs` compares them).
 #[allow(non_camel_case_types, non_snake_case)]
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct strato_model_params {
     /// Mass [kg]. Allowed: m > 0. Default: 1489.7013484302322 (strato80).
     pub m: f64,
@@ -62,59 +63,27 @@ pub struct strato_model_params {
     pub Cnr: f64,
 }
 
+mirror!(
+    strato_model_params,
+    ModelParams,
+    schema::MODEL.iter(),
+    [m, a11, a22, a33, Jx, Jy, Jz, Jxz, x_g, y_g, z_g, rho, g, vol, buoyancy, CD0, CYbeta, CLalpha, Clp, Cmq, Cnr,]
+);
+
 impl From<ModelParams> for strato_model_params {
     fn from(p: ModelParams) -> Self {
-        Self {
-            m: p.m,
-            a11: p.a11,
-            a22: p.a22,
-            a33: p.a33,
-            Jx: p.jx,
-            Jy: p.jy,
-            Jz: p.jz,
-            Jxz: p.jxz,
-            x_g: p.x_g,
-            y_g: p.y_g,
-            z_g: p.z_g,
-            rho: p.rho,
-            g: p.g,
-            vol: p.vol,
-            buoyancy: p.buoyancy,
-            CD0: p.cd0,
-            CYbeta: p.cy_beta,
-            CLalpha: p.cl_alpha,
-            Clp: p.clp,
-            Cmq: p.cmq,
-            Cnr: p.cnr,
-        }
+        let mut out = Self::default();
+        mirror::export(&p, &mut out);
+        out
     }
 }
 
 impl From<strato_model_params> for ModelParams {
-    fn from(p: strato_model_params) -> Self {
-        Self {
-            m: p.m,
-            a11: p.a11,
-            a22: p.a22,
-            a33: p.a33,
-            jx: p.Jx,
-            jy: p.Jy,
-            jz: p.Jz,
-            jxz: p.Jxz,
-            x_g: p.x_g,
-            y_g: p.y_g,
-            z_g: p.z_g,
-            rho: p.rho,
-            g: p.g,
-            vol: p.vol,
-            buoyancy: p.buoyancy,
-            cd0: p.CD0,
-            cy_beta: p.CYbeta,
-            cl_alpha: p.CLalpha,
-            clp: p.Clp,
-            cmq: p.Cmq,
-            cnr: p.Cnr,
-        }
+    fn from(c: strato_model_params) -> Self {
+        let mut p = ModelParams::strato80();
+        // Infallible: the model's table has no codes, and every real value is copied as it is.
+        let _ = mirror::import(&c, &mut p);
+        p
     }
 }
 
@@ -148,16 +117,11 @@ mod tests {
     #[test]
     fn conversion_round_trips_every_field() {
         // Every parameter must survive C and back, or a C user would silently fly another ship.
-        let mut p = ModelParams::haa230();
-        for (k, (name, _)) in ModelParams::strato80().fields().iter().enumerate() {
-            *p.field_mut(name).unwrap() = 1.0 + k as f64;
-        }
-        let back: ModelParams = strato_model_params::from(p).into();
-        assert_eq!(back, p);
+        crate::mirror::tests::round_trips::<strato_model_params>(ModelParams::haa230());
         // The C struct has exactly 21 doubles, in the order of the FMU table.
         assert_eq!(core::mem::size_of::<strato_model_params>(), 21 * 8);
-        let c = strato_model_params::from(p);
-        let as_array: [f64; 21] = unsafe { core::mem::transmute(c) };
+        let p = crate::mirror::tests::all_changed::<strato_model_params>(&ModelParams::strato80());
+        let as_array: [f64; 21] = unsafe { core::mem::transmute(strato_model_params::from(p)) };
         let order: Vec<f64> = p.fields().iter().map(|f| f.1).collect();
         assert_eq!(as_array.to_vec(), order);
     }
