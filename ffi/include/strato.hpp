@@ -128,6 +128,45 @@ public:
     explicit operator bool() const noexcept { return raw_ != nullptr; }
 
 protected:
+    /// Runs a C constructor, `make(&raw)`; on success `out` owns the new handle (and has freed
+    /// the one it held), on failure it is left as it was.
+    template <class Make>
+    static strato_status adopt(Handle &out, Make make) noexcept {
+        T *raw = nullptr;
+        const strato_status s = make(&raw);
+        if (s == STRATO_STATUS_OK) {
+            out.reset();
+            out.raw_ = raw;
+        }
+        return s;
+    }
+    /// `adopt` for a C constructor that reports a refused config, `make(&raw, why)`: `*error` (if
+    /// given) is filled, and its message goes with the status.
+    template <class Make>
+    static Status adopt_configured(Handle &out, ConfigError *error, Make make) STRATO_HPP_NOEXCEPT {
+        ConfigError local{};
+        ConfigError *why = error != nullptr ? error : &local;
+        const strato_status s = adopt(out, [&](T **raw) noexcept { return make(raw, why); });
+        return check(s, s == STRATO_STATUS_INVALID_CONFIG ? why->message : nullptr);
+    }
+    /// Returns `status`, or throws it with the handle's last_error (`last_error(raw, buf, len)`)
+    /// when exceptions are on and it failed.
+    Status refused(strato_status status, strato_status (*last_error)(const T *, char *, std::size_t)) const
+        STRATO_HPP_NOEXCEPT {
+#if STRATO_HPP_EXCEPTIONS
+        if (status != STRATO_STATUS_OK && raw_ != nullptr) return check(status, text(last_error).data());
+#else
+        (void)last_error;
+#endif
+        return check(status);
+    }
+    /// What a `strato_*_last_error` function writes for this handle.
+    ErrorText text(strato_status (*last_error)(const T *, char *, std::size_t)) const noexcept {
+        ErrorText out{};
+        last_error(raw_, out.data(), out.size());
+        return out;
+    }
+
     T *raw_ = nullptr;
 };
 
@@ -151,12 +190,9 @@ public:
     /// `*error` (if given) names the field, the value and the range.
     static Status create(const ControllerConfig &config, Controller &out, ConfigError *error = nullptr)
         STRATO_HPP_NOEXCEPT {
-        strato_controller *raw = nullptr;
-        ConfigError local{};
-        ConfigError *why = error != nullptr ? error : &local;
-        const strato_status s = strato_controller_new(&config, &raw, why);
-        if (s == STRATO_STATUS_OK) out = Controller(raw);
-        return detail::check(s, s == STRATO_STATUS_INVALID_CONFIG ? why->message : nullptr);
+        return adopt_configured(out, error, [&](strato_controller **raw, ConfigError *why) noexcept {
+            return strato_controller_new(&config, raw, why);
+        });
     }
 #if STRATO_HPP_EXCEPTIONS
     /// Builds a controller on the library's heap, or throws strato::Error.
@@ -168,12 +204,9 @@ public:
     /// strato_controller_storage), allocating nothing. The storage must outlive this object.
     static Status create_in(void *storage, std::size_t size, const ControllerConfig &config, Controller &out,
                             ConfigError *error = nullptr) STRATO_HPP_NOEXCEPT {
-        strato_controller *raw = nullptr;
-        ConfigError local{};
-        ConfigError *why = error != nullptr ? error : &local;
-        const strato_status s = strato_controller_init(storage, size, &config, &raw, why);
-        if (s == STRATO_STATUS_OK) out = Controller(raw);
-        return detail::check(s, s == STRATO_STATUS_INVALID_CONFIG ? why->message : nullptr);
+        return adopt_configured(out, error, [&](strato_controller **raw, ConfigError *why) noexcept {
+            return strato_controller_init(storage, size, &config, raw, why);
+        });
     }
 
     /// One sample at the configured rate: u from the measurement y at time t.
@@ -211,19 +244,11 @@ public:
         return detail::check(strato_controller_sampling_advice(raw_, h, out.data(), out.size()));
     }
     /// Why the last refused call was refused ("" after a good step).
-    ErrorText last_error() const noexcept {
-        ErrorText text{};
-        strato_controller_last_error(raw_, text.data(), text.size());
-        return text;
-    }
+    ErrorText last_error() const noexcept { return text(strato_controller_last_error); }
 
 private:
-    explicit Controller(strato_controller *raw) noexcept : Handle(raw) {}
     Status refused(strato_status status) const STRATO_HPP_NOEXCEPT {
-#if STRATO_HPP_EXCEPTIONS
-        if (status != STRATO_STATUS_OK && raw_ != nullptr) return detail::check(status, last_error().data());
-#endif
-        return detail::check(status);
+        return Handle::refused(status, strato_controller_last_error);
     }
 };
 
@@ -234,12 +259,9 @@ public:
 
 #ifdef STRATO_STD
     static Status create(const AirshipConfig &config, Airship &out, ConfigError *error = nullptr) STRATO_HPP_NOEXCEPT {
-        strato_airship *raw = nullptr;
-        ConfigError local{};
-        ConfigError *why = error != nullptr ? error : &local;
-        const strato_status s = strato_airship_new(&config, &raw, why);
-        if (s == STRATO_STATUS_OK) out = Airship(raw);
-        return detail::check(s, s == STRATO_STATUS_INVALID_CONFIG ? why->message : nullptr);
+        return adopt_configured(out, error, [&](strato_airship **raw, ConfigError *why) noexcept {
+            return strato_airship_new(&config, raw, why);
+        });
     }
 #if STRATO_HPP_EXCEPTIONS
     explicit Airship(const AirshipConfig &config) { (void)create(config, *this); }
@@ -248,21 +270,14 @@ public:
 
     static Status create_in(void *storage, std::size_t size, const AirshipConfig &config, Airship &out,
                             ConfigError *error = nullptr) STRATO_HPP_NOEXCEPT {
-        strato_airship *raw = nullptr;
-        ConfigError local{};
-        ConfigError *why = error != nullptr ? error : &local;
-        const strato_status s = strato_airship_init(storage, size, &config, &raw, why);
-        if (s == STRATO_STATUS_OK) out = Airship(raw);
-        return detail::check(s, s == STRATO_STATUS_INVALID_CONFIG ? why->message : nullptr);
+        return adopt_configured(out, error, [&](strato_airship **raw, ConfigError *why) noexcept {
+            return strato_airship_init(storage, size, &config, raw, why);
+        });
     }
 
     /// Advances from t by h with u held.
     Status step(double t, const Vec6 &u, double h) STRATO_HPP_NOEXCEPT {
-        const strato_status s = strato_airship_step(raw_, t, u.data(), h);
-#if STRATO_HPP_EXCEPTIONS
-        if (s != STRATO_STATUS_OK && raw_ != nullptr) return detail::check(s, last_error().data());
-#endif
-        return detail::check(s);
+        return refused(strato_airship_step(raw_, t, u.data(), h), strato_airship_last_error);
     }
     Status reset() STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_reset(raw_)); }
     Status set_extra_disturbance(const Vec6 &d) STRATO_HPP_NOEXCEPT {
@@ -271,14 +286,7 @@ public:
     Status x1(Vec6 &out) const STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_x1(raw_, out.data())); }
     Status nu(Vec6 &out) const STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_nu(raw_, out.data())); }
     Status x2(Vec6 &out) const STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_x2(raw_, out.data())); }
-    ErrorText last_error() const noexcept {
-        ErrorText text{};
-        strato_airship_last_error(raw_, text.data(), text.size());
-        return text;
-    }
-
-private:
-    explicit Airship(strato_airship *raw) noexcept : Handle(raw) {}
+    ErrorText last_error() const noexcept { return text(strato_airship_last_error); }
 };
 
 /// The metrics of a run, accumulated sample by sample.
@@ -288,10 +296,7 @@ public:
 
 #ifdef STRATO_STD
     static Status create(double dt, Metrics &out) STRATO_HPP_NOEXCEPT {
-        strato_metrics_accumulator *raw = nullptr;
-        const strato_status s = strato_metrics_new(dt, &raw);
-        if (s == STRATO_STATUS_OK) out = Metrics(raw);
-        return detail::check(s);
+        return detail::check(adopt(out, [&](strato_metrics_accumulator **raw) noexcept { return strato_metrics_new(dt, raw); }));
     }
 #if STRATO_HPP_EXCEPTIONS
     explicit Metrics(double dt) { (void)create(dt, *this); }
@@ -299,10 +304,8 @@ public:
 #endif
 
     static Status create_in(void *storage, std::size_t size, double dt, Metrics &out) STRATO_HPP_NOEXCEPT {
-        strato_metrics_accumulator *raw = nullptr;
-        const strato_status s = strato_metrics_init(storage, size, dt, &raw);
-        if (s == STRATO_STATUS_OK) out = Metrics(raw);
-        return detail::check(s);
+        return detail::check(
+            adopt(out, [&](strato_metrics_accumulator **raw) noexcept { return strato_metrics_init(storage, size, dt, raw); }));
     }
 
     Status record(double t, const Vec6 &e1, const Vec6 &u) STRATO_HPP_NOEXCEPT {
@@ -314,9 +317,6 @@ public:
     Status finish(double t_end, const Vec6 &e_final, MetricsResult &out) const STRATO_HPP_NOEXCEPT {
         return detail::check(strato_metrics_finish(raw_, t_end, e_final.data(), &out));
     }
-
-private:
-    explicit Metrics(strato_metrics_accumulator *raw) noexcept : Handle(raw) {}
 };
 
 /// The version of the loaded library ("MAJOR.MINOR.PATCH").
