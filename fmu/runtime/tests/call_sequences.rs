@@ -9,6 +9,8 @@
 //!
 //! `STRATO_FUZZ_CASES` sets the number of sequences (default 10 000; tests/fmu/run.sh runs a
 //! sample under valgrind with fewer).
+mod common;
+
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use std::ffi::{c_char, c_void, CString};
@@ -158,6 +160,13 @@ struct State {
     stop: Option<f64>,
 }
 
+impl State {
+    /// A live state of instance `owner`, recording what the instance was when it was got.
+    fn live(ptr: fmi2FMUstate, owner: usize, phase: Phase, time: f64, start: f64, stop: Option<f64>) -> Self {
+        State { ptr, alive: true, owner, phase, time, start, stop }
+    }
+}
+
 struct Run<M: Model> {
     table: Table<M::Role>,
     guid: CString,
@@ -167,22 +176,6 @@ struct Run<M: Model> {
     /// How many calls returned each status on a live instance in a state that allows them, and
     /// how many were refused as illegal or on a freed instance (the run's coverage).
     seen: [usize; 5],
-}
-
-fn callbacks(log: &mut Vec<fmi2Status>) -> Box<fmi2CallbackFunctions> {
-    Box::new(fmi2CallbackFunctions {
-        // SAFETY: same ABI for these arguments on x86-64 SysV (see `record`).
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                *const (),
-                unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, ...),
-            >(record as *const ())
-        }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *mut _ as *mut c_void,
-    })
 }
 
 impl<M: Model> Run<M> {
@@ -199,13 +192,13 @@ impl<M: Model> Run<M> {
     /// Instantiates; `valid` arguments must give an instance, anything else NULL.
     fn instantiate(&mut self, name: u8, kind: u8, guid_ok: bool) {
         let mut log = Box::new(Vec::new());
-        let cb = callbacks(&mut log);
+        let cb = common::callbacks(record, &mut *log);
         let names: [Option<&std::ffi::CStr>; 4] = [None, Some(c""), Some(c"fuzz"), Some(c"with % sign")];
         let name_ptr = names[name as usize].map_or(std::ptr::null(), |s| s.as_ptr());
         let kinds = [fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, 7];
         let guid = if guid_ok { self.guid.as_ptr() } else { c"{00000000-0000-0000-0000-000000000000}".as_ptr() };
         // The FMU copies the callback struct; only the log it points to must outlive the instance.
-        let c = unsafe { api::instantiate::<M>(name_ptr, kinds[kind as usize], guid, c"".as_ptr(), &*cb, 0, 0) };
+        let c = unsafe { api::instantiate::<M>(name_ptr, kinds[kind as usize], guid, c"".as_ptr(), &cb, 0, 0) };
         self.calls += 1;
         let valid = name >= 2 && kind == 0 && guid_ok;
         assert_eq!(!c.is_null(), valid, "fmi2Instantiate(name {name}, kind {kind}, guid ok {guid_ok})");
@@ -290,6 +283,18 @@ impl<M: Model> Run<M> {
             assert!(inst.log.len() > before, "{what}: status {status} without a logged reason");
         }
         true
+    }
+
+    /// For a call on the state in slot `slot` from instance `k`: the slot's index, the instance's
+    /// handle and log length, and what the call must return (OK on a live state, Error on a freed
+    /// one). None while the importer holds no state.
+    fn on_state(&self, k: usize, slot: usize) -> Option<(usize, fmi2Component, usize, &'static [fmi2Status])> {
+        if self.states.is_empty() {
+            return None;
+        }
+        let j = slot % self.states.len();
+        let want: &'static [fmi2Status] = if self.states[j].alive { &[OK] } else { &[ERROR] };
+        Some((j, self.insts[k].c, self.insts[k].log.len(), want))
     }
 
     fn settable(&self, phase: Phase, causality: Causality, variability: Variability) -> bool {
@@ -575,15 +580,7 @@ impl<M: Model> Run<M> {
                 let s = unsafe { api::get_fmu_state::<M>(c, &mut p) };
                 if self.check(k, Function::GetFMUstate, s, want, before, "fmi2GetFMUstate") && s == OK {
                     let inst = &self.insts[k];
-                    let rec = State {
-                        ptr: p,
-                        alive: true,
-                        owner: k,
-                        phase: inst.phase,
-                        time: inst.time,
-                        start: inst.start,
-                        stop: inst.stop,
-                    };
+                    let rec = State::live(p, k, inst.phase, inst.time, inst.start, inst.stop);
                     if j == self.states.len() {
                         self.new_state(rec);
                     } else {
@@ -594,13 +591,8 @@ impl<M: Model> Run<M> {
             }
             Op::SetState(i, slot) => {
                 let k = pick(*i);
-                if self.states.is_empty() {
-                    return;
-                }
-                let j = slot % self.states.len();
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+                let Some((j, c, before, want)) = self.on_state(k, *slot) else { return };
                 let s = unsafe { api::set_fmu_state::<M>(c, self.states[j].ptr) };
-                let want: &[fmi2Status] = if self.states[j].alive { &[OK] } else { &[ERROR] };
                 if self.check(k, Function::SetFMUstate, s, want, before, "fmi2SetFMUstate") && s == OK {
                     let st = &self.states[j];
                     let inst = &mut self.insts[k];
@@ -609,14 +601,9 @@ impl<M: Model> Run<M> {
             }
             Op::FreeState(i, slot) => {
                 let k = pick(*i);
-                if self.states.is_empty() {
-                    return;
-                }
-                let j = slot % self.states.len();
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+                let Some((j, c, before, want)) = self.on_state(k, *slot) else { return };
                 let mut p = self.states[j].ptr;
                 let s = unsafe { api::free_fmu_state::<M>(c, &mut p) };
-                let want: &[fmi2Status] = if self.states[j].alive { &[OK] } else { &[ERROR] };
                 if self.check(k, Function::FreeFMUstate, s, want, before, "fmi2FreeFMUstate") && s == OK {
                     assert!(p.is_null(), "a freed state's handle is cleared");
                     self.states[j].alive = false;
@@ -624,15 +611,10 @@ impl<M: Model> Run<M> {
             }
             Op::Serialize(i, slot, delta, corrupt) => {
                 let k = pick(*i);
-                if self.states.is_empty() {
-                    return;
-                }
-                let j = slot % self.states.len();
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+                let Some((j, c, before, want)) = self.on_state(k, *slot) else { return };
                 let ptr = self.states[j].ptr;
                 let mut size = usize::MAX;
                 let s = unsafe { api::serialized_size::<M>(c, ptr, &mut size) };
-                let want: &[fmi2Status] = if self.states[j].alive { &[OK] } else { &[ERROR] };
                 if !self.check(k, Function::SerializedFMUstateSize, s, want, before, "fmi2SerializedFMUstateSize")
                     || s != OK
                 {
@@ -664,16 +646,7 @@ impl<M: Model> Run<M> {
                 let want: &[fmi2Status] = if corrupt.is_some() { &[ERROR] } else { &[OK] };
                 if self.check(k, Function::DeSerializeFMUstate, s, want, before, "fmi2DeSerializeFMUstate") && s == OK {
                     let st = &self.states[j];
-                    let rec = State {
-                        ptr: p,
-                        alive: true,
-                        owner: k,
-                        phase: st.phase,
-                        time: st.time,
-                        start: st.start,
-                        stop: st.stop,
-                    };
-                    self.new_state(rec);
+                    self.new_state(State::live(p, k, st.phase, st.time, st.start, st.stop));
                 } else {
                     assert!(p.is_null(), "nothing written on refusal");
                 }

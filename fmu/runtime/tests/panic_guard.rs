@@ -1,5 +1,7 @@
 //! A panic inside a model never unwinds into the importer: the call returns fmi2Fatal, the
 //! logger is told, and from then on the instance only accepts fmi2FreeInstance.
+mod common;
+
 use std::ffi::{c_char, c_void, CStr};
 use strato_fmu_runtime::api;
 use strato_fmu_runtime::model::{Model, ModelError};
@@ -63,19 +65,7 @@ unsafe extern "C" fn record(
 #[test]
 fn a_panic_becomes_fatal_and_only_free_is_allowed_afterwards() {
     let mut log: Vec<(fmi2Status, String)> = Vec::new();
-    let callbacks = fmi2CallbackFunctions {
-        // SAFETY: same ABI for these arguments on x86-64 SysV (see `record`).
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                *const (),
-                unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, ...),
-            >(record as *const ())
-        }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &mut log as *mut _ as *mut c_void,
-    };
+    let callbacks = common::callbacks(record, &mut log);
     let guid = std::ffi::CString::new(Faulty::table().guid("Faulty")).unwrap();
     unsafe {
         let c = api::instantiate::<Faulty>(
