@@ -83,7 +83,7 @@ impl strato_airship_config {
         if state.x2().is_err() {
             return Err(ConfigError::at("initial_x1", 4, self.initial_x1[4], "|theta| away from 90 deg"));
         }
-        let plant = Plant::new(self.params.into(), disturbance)?;
+        let plant = Plant::new(self.params.to_core()?, disturbance)?;
         Ok((plant, state, self.max_step))
     }
 }

@@ -195,7 +195,7 @@ impl strato_controller_config {
     /// codes' allowed values are core's table's). The gains themselves are validated by core
     /// when the controller is built.
     pub(crate) fn validated(&self) -> Result<(ControllerConfig, ReferenceSource, f64), ConfigError> {
-        let mut config = ControllerConfig { nominal: self.nominal.into(), ..ControllerConfig::default() };
+        let mut config = ControllerConfig { nominal: self.nominal.to_core()?, ..ControllerConfig::default() };
         mirror::import(self, &mut config)?;
         if !(self.sample_time > 0.0 && self.sample_time.is_finite()) {
             return Err(ConfigError::new("sample_time", self.sample_time, "sample_time > 0 and finite"));

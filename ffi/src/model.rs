@@ -4,7 +4,7 @@ use crate::boundary::{boundary, try_out, try_ref};
 use crate::mirror::{self, mirror};
 use crate::status::strato_status;
 use core::ffi::{c_char, CStr};
-use strato_core::{schema, ModelParams, Preset};
+use strato_core::{schema, ConfigError, ModelParams, Preset};
 
 /// Physical parameters of the airship, SI units (docs/model.md, "Parameters"). The field
 /// comments are core's parameter table's words (`tests/schema_docs.rs` compares them).
@@ -78,12 +78,12 @@ impl From<ModelParams> for strato_model_params {
     }
 }
 
-impl From<strato_model_params> for ModelParams {
-    fn from(c: strato_model_params) -> Self {
+impl strato_model_params {
+    /// Core's parameters (validated by core where they are used, with the rest of the config).
+    pub(crate) fn to_core(self) -> Result<ModelParams, ConfigError> {
         let mut p = ModelParams::strato80();
-        // Infallible: the model's table has no codes, and every real value is copied as it is.
-        let _ = mirror::import(&c, &mut p);
-        p
+        mirror::import(&self, &mut p)?;
+        Ok(p)
     }
 }
 
@@ -131,7 +131,7 @@ mod tests {
         let mut out = strato_model_params::from(ModelParams::strato80());
         let before = out;
         assert_eq!(unsafe { strato_model_preset(c"haa230".as_ptr(), &mut out) }, strato_status::Ok);
-        assert_eq!(ModelParams::from(out), ModelParams::haa230());
+        assert_eq!(out.to_core().unwrap(), ModelParams::haa230());
         let mut untouched = before;
         assert_eq!(unsafe { strato_model_preset(c"zeppelin".as_ptr(), &mut untouched) }, strato_status::UnknownName);
         assert_eq!(untouched, before);
