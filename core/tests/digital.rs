@@ -124,7 +124,9 @@ fn a_master_that_feeds_zeros_before_the_first_exchange_recovers() {
     // A Jacobi co-simulation master (fmpy's SSP runner) starts every connection at 0: the
     // controller's first y is (0, 0, 0), the next is the airship 20 km away, and every u reaches
     // the plant one step late. The 20 km jump restarts the controller from the real measurement
-    // (REACQUIRE_DISTANCE), so the loop recovers instead of diverging.
+    // (REACQUIRE_DISTANCE), so the loop recovers instead of diverging; and because the late u is
+    // the command of the sample that assumed it (the FMU's hold_output), the observer's
+    // disturbance estimate absorbs the delay, and the loop tracks as closely as an exact one.
     let h = 1e-2;
     let plant = Plant::new(ModelParams::strato80(), Disturbance::default()).unwrap();
     let mut ctrl = TrackingController::new(&ControllerConfig::default()).unwrap();
@@ -132,9 +134,10 @@ fn a_master_that_feeds_zeros_before_the_first_exchange_recovers() {
     let (mut conn_y, mut conn_u) = (Vector6::zeros(), Vector6::zeros());
     let (mut t, mut restarts) = (0.0, 0);
     for _ in 0..20_000 {
-        restarts += ctrl.output(t, &conn_y).unwrap().restarted as u32;
+        let sample = ctrl.output(t, &conn_y).unwrap();
+        restarts += sample.restarted as u32;
+        let u_out = sample.u;
         ctrl.commit(h).unwrap();
-        let u_out = ctrl.output(t + h, &conn_y).unwrap().u;
         x = plant.advance(t, &x, &conn_u, h, 1e-3).unwrap();
         conn_y = x.x1;
         conn_u = u_out;
@@ -144,5 +147,5 @@ fn a_master_that_feeds_zeros_before_the_first_exchange_recovers() {
     let e = ctrl.tracking_error(t, &x.x1).unwrap();
     let pos = e.rows(0, 3).norm();
     eprintln!("final |zeta_e| = {pos}");
-    assert!(pos < 1e-2, "final |zeta_e| = {pos}");
+    assert!(pos < 1e-3, "final |zeta_e| = {pos}");
 }

@@ -23,12 +23,22 @@ fn connector(out: &mut String, name: &str, kind: &str) {
     let _ = writeln!(out, "          <ssd:Connector name=\"{name}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>");
 }
 
-fn parameter(out: &mut String, name: &str, value: f64) {
-    let _ =
-        writeln!(out, "                <ssv:Parameter name=\"{name}\"><ssv:Real value=\"{value:?}\"/></ssv:Parameter>");
+/// A parameter value of the SSD.
+#[derive(Debug, Clone, Copy)]
+enum Start {
+    Real(f64),
+    Boolean(bool),
 }
 
-fn binding(out: &mut String, set: &str, parameters: &[(String, f64)]) {
+fn parameter(out: &mut String, name: &str, value: Start) {
+    let value = match value {
+        Start::Real(v) => format!("<ssv:Real value=\"{v:?}\"/>"),
+        Start::Boolean(b) => format!("<ssv:Boolean value=\"{b}\"/>"),
+    };
+    let _ = writeln!(out, "                <ssv:Parameter name=\"{name}\">{value}</ssv:Parameter>");
+}
+
+fn binding(out: &mut String, set: &str, parameters: &[(String, Start)]) {
     out.push_str(
         "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n",
     );
@@ -48,18 +58,23 @@ fn binding(out: &mut String, set: &str, parameters: &[(String, f64)]) {
 /// SystemStructure.ssd.
 pub fn system_structure() -> String {
     let model = ModelParams::strato80();
-    let nominal: Vec<(String, f64)> = MODEL.iter().map(|p| (p.key.to_string(), (p.get)(&model, 0))).collect();
+    let nominal: Vec<(String, Start)> =
+        MODEL.iter().map(|p| (p.key.to_string(), Start::Real((p.get)(&model, 0)))).collect();
     let init = InitialState::default().state();
     let mut ship_parameters = nominal.clone();
     for (i, name) in INITIAL.iter().enumerate() {
-        ship_parameters.push((name.to_string(), if i < 6 { init.x1[i] } else { init.nu[i - 6] }));
+        ship_parameters.push((name.to_string(), Start::Real(if i < 6 { init.x1[i] } else { init.nu[i - 6] })));
     }
     let mut ctrl_parameters = nominal;
     for (i, a) in AXES.iter().enumerate() {
         // The first measurement the controller sees if a tool reads start values before the
         // first exchange: the airship's initial position.
-        ctrl_parameters.push((format!("y.{a}"), init.x1[i]));
+        ctrl_parameters.push((format!("y.{a}"), Start::Real(init.x1[i])));
     }
+    // A Jacobi master (fmpy.ssp) reads u right after the controller's step and sets the next y
+    // only before the next step: u must then be the command of the sample just taken, not one
+    // recomputed from the previous y at the new time (fmu/README.md, "The closed loop as SSP").
+    ctrl_parameters.push(("hold_output".to_string(), Start::Boolean(true)));
     let mut s = String::new();
     s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     s.push_str(

@@ -4,7 +4,9 @@ schema-valid, wires x1 -> y and u -> u, binds one nominal model to both FMUs, an
 fmpy.ssp is a Jacobi master: every connection starts at 0.0, each component steps with the values
 of the previous exchange and outputs are exchanged after all steps. So the controller's first y is
 (0, 0, 0) and the next is 20 km away (core restarts the controller from it, logged once), and u
-reaches the airship one step late."""
+reaches the airship one step late. fmpy.ssp applies no ParameterBindings unless it is given a
+parameter set, so what it runs is the FMUs' defaults: hold_output = true among them, which makes
+the u it reads right after the controller's step the command of that step's sample."""
 import math
 import subprocess
 import sys
@@ -64,10 +66,16 @@ def test_the_ssd_is_schema_valid_and_wires_the_loop():
         for b in comp.parameterBindings:
             for ps in b.parameterValues:
                 for p in ps.parameters:
-                    params.setdefault(p.name, {})[comp.name] = float(p.value)
+                    value = {"true": 1.0, "false": 0.0}[p.value] if p.type == "Boolean" else float(p.value)
+                    params.setdefault(p.name, {})[comp.name] = value
     shared = [n for n, by in params.items() if len(by) == 2]
     assert len(shared) == 21 and all(params[n]["controller"] == params[n]["airship"] for n in shared), shared
     assert params["y.z"]["controller"] == params["z0"]["airship"] == -19960.0
+    # Bound for SSP tools that apply bindings; the FMU's default too, for those that do not.
+    assert params["hold_output"] == {"controller": 1.0}
+    c = Fmu(CTRL, "default").init()
+    assert c.fmu.getBoolean(c.refs(["hold_output"])) == [True]
+    c.free()
 
 
 @pytest.mark.parametrize("h", [0.01, 0.005])
@@ -77,9 +85,10 @@ def test_simulate_ssp_runs_200_s_and_tracks(h):
     e = tracking_error(got["end"], got["x1"])
     zeta = math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
     print(f"StratoLoop.ssp in fmpy.ssp, H = {h * 1e3:g} ms: final |zeta_e| = {zeta:.3e} m at t = {got['end']:.4f} s")
-    # The one-step u delay of a Jacobi master costs accuracy (about 3 mm at 10 ms, measured in
-    # core), but the loop tracks: well under a metre from a start 20 km from the first y.
-    assert zeta < 1e-2, zeta
+    # The loop tracks despite the Jacobi master's one-step u delay and a start 20 km from the
+    # first y: the delayed u is the command the observer assumed, and its disturbance estimate
+    # absorbs the delay (core measures the same pattern, core/tests/digital.rs).
+    assert zeta < 1e-3, zeta
     restarts = [l for l in logged if "restarted the controller" in l]
     assert len(restarts) == 1 and restarts[0].startswith("[OK] ") and "19959.99" in restarts[0], logged[:5]
     assert not any(l.startswith(("[WARNING]", "[DISCARD]", "[ERROR]", "[FATAL]")) for l in logged), logged[:5]

@@ -1,8 +1,9 @@
 //! StratoController: the paper's sampled-data controller as an FMU model (fmu/README.md). Translates
 //! the FMI variables to a core `ControllerConfig` and `TrackingController` and calls only its
 //! sampled step: `TrackingController::output(t_k, y_k)` lazily (first get of u or err, or
-//! doStep; core caches it until t, y or the reference change) and `commit(H)` in doStep. No
-//! control logic and no output cache here.
+//! doStep; core caches it until t, y or the reference change) and `commit(H)` in doStep. After a
+//! step, u and err hold that step's sample until an input is set (`hold_output`, default true;
+//! fmu/README.md, "When u is computed"). No control logic here.
 use crate::codec::{Codec, Reader, Writer};
 use crate::model::{Model, ModelError};
 use crate::variable::{Causality as C, Table, Unit, Value, Variability as V};
@@ -46,6 +47,8 @@ pub enum Role {
     Nominal(usize),
     /// 1 = helix, 2 = ref.* inputs (core's `schema::REFERENCE_SOURCE_CODES`).
     ReferenceSource,
+    /// Whether u and err hold the last sample until an input is set.
+    HoldOutput,
 }
 
 /// Number of controller settings in core's table (`schema::controller_parameters`).
@@ -86,6 +89,11 @@ pub struct ControllerModel {
     controller: Option<TrackingController>,
     // The sampling advisory is logged once per instance.
     advised: bool,
+    // After a step, u and e1 are those of the step's sample until an input is set (a new
+    // measurement): what a Jacobi master reads right after the step is then the command the
+    // observer's prediction assumed, not one corrected with the previous y at the new time.
+    hold_output: bool,
+    held: Option<[Vector6; 2]>,
 }
 
 /// The unit of a parameter-table unit name.
@@ -350,6 +358,19 @@ impl Model for ControllerModel {
             Role::ReferenceSource,
         )
         .enumeration("ReferenceSource", REFERENCE_SOURCE_CODES);
+        t.push(
+            "hold_output",
+            C::Parameter,
+            V::Fixed,
+            Unit::One,
+            Value::Boolean(true),
+            "true: after fmi2DoStep, u and err keep the values of the sample the step held until an input is \
+             set, so a master that reads outputs before it sets the next inputs (a Jacobi master such as \
+             fmpy.ssp) passes on the command the controller's observer assumed; false: a get before the set \
+             computes them from the inputs as they stand (the previous y at the new time)",
+            "",
+            Role::HoldOutput,
+        );
         t
     }
 
@@ -369,6 +390,8 @@ impl Model for ControllerModel {
             reference: ReferencePoint::default(),
             controller: None,
             advised: false,
+            hold_output: true,
+            held: None,
         }
     }
 
@@ -378,18 +401,29 @@ impl Model for ControllerModel {
             Role::RefPos(i) => self.reference.pos[i],
             Role::RefVel(i) => self.reference.vel[i],
             Role::RefAcc(i) => self.reference.acc[i],
-            Role::U(i) => self.output(time)?.u[i],
-            Role::Err(i) => self.output(time)?.e1[i],
+            Role::U(i) => match self.held {
+                Some([u, _]) => u[i],
+                None => self.output(time)?.u[i],
+            },
+            Role::Err(i) => match self.held {
+                Some([_, e1]) => e1[i],
+                None => self.output(time)?.e1[i],
+            },
             Role::EstVel(i) => self.ensure_controller()?.x2_hat()[i],
             Role::EstDist(i) => self.ensure_controller()?.d_hat()[i],
             Role::Setting(k, i) => (setting(k).get)(&self.config, i),
             Role::Nominal(k) => (MODEL[k].get)(&self.config.nominal, 0),
             Role::Code(k) => return Ok(Value::Integer(self.codes[k])),
             Role::ReferenceSource => return Ok(Value::Integer(self.reference_source)),
+            Role::HoldOutput => return Ok(Value::Boolean(self.hold_output)),
         }))
     }
 
     fn set(&mut self, role: Role, value: Value) {
+        // A new input value is a new measurement: the next get samples it.
+        if matches!(role, Role::Y(_) | Role::RefPos(_) | Role::RefVel(_) | Role::RefAcc(_)) {
+            self.held = None;
+        }
         match (role, value) {
             (Role::Y(i), Value::Real(v)) => self.y[i] = v,
             (Role::RefPos(i), Value::Real(v)) => self.reference.pos[i] = v,
@@ -399,6 +433,7 @@ impl Model for ControllerModel {
             (Role::Nominal(k), Value::Real(v)) => (MODEL[k].set)(&mut self.config.nominal, 0, v),
             (Role::Code(k), Value::Integer(v)) => self.codes[k] = v,
             (Role::ReferenceSource, Value::Integer(v)) => self.reference_source = v,
+            (Role::HoldOutput, Value::Boolean(v)) => self.hold_output = v,
             // Outputs and kind mismatches are refused by the glue before reaching here.
             _ => {}
         }
@@ -438,9 +473,11 @@ impl Model for ControllerModel {
             }
             _ => None,
         };
+        let sample = [out.u, out.e1];
         let c = self.controller.as_mut().expect("output built it");
         // Atomic in core: a refused commit (non-finite or diverged state) changes nothing.
         c.commit(h)?;
+        self.held = if self.hold_output { Some(sample) } else { None };
         let mut advice = None;
         if !self.advised {
             advice = c.sampling_advice(h).map(|a| format!("{a} (the sample time is the communication step)"));
@@ -462,6 +499,8 @@ impl Model for ControllerModel {
             y: self.y,
             reference: self.reference,
             advised: self.advised,
+            hold_output: self.hold_output,
+            held: self.held,
             controller: self
                 .controller
                 .as_ref()
@@ -478,6 +517,8 @@ impl Model for ControllerModel {
             reference: s.reference,
             controller: None,
             advised: s.advised,
+            hold_output: s.hold_output,
+            held: s.held,
         };
         if let Some(t) = s.controller {
             let mut c = m.build().map_err(|e| e.to_string())?;
@@ -505,6 +546,10 @@ pub struct SavedController {
     pub reference: ReferencePoint,
     /// The sampling advisory was logged.
     pub advised: bool,
+    /// hold_output as set.
+    pub hold_output: bool,
+    /// u and e1 held from the last sample (hold_output, no input set since).
+    pub held: Option<[Vector6; 2]>,
     /// The core controller's state, once built (after initialisation).
     pub controller: Option<SavedTracking>,
 }
@@ -537,6 +582,8 @@ impl Codec for SavedController {
         self.y.put(w);
         self.reference.put(w);
         self.advised.put(w);
+        self.hold_output.put(w);
+        self.held.put(w);
         self.controller.put(w);
     }
     fn take(r: &mut Reader) -> Result<Self, String> {
@@ -547,6 +594,8 @@ impl Codec for SavedController {
             y: Vector6::take(r)?,
             reference: ReferencePoint::take(r)?,
             advised: bool::take(r)?,
+            hold_output: bool::take(r)?,
+            held: <Option<[Vector6; 2]> as Codec>::take(r)?,
             controller: <Option<SavedTracking> as Codec>::take(r)?,
         })
     }
@@ -642,6 +691,33 @@ mod tests {
         let mut bad = saved.clone();
         bad.controller.as_mut().unwrap().state.d_hat[2] = f64::NAN;
         assert!(ControllerModel::load(bad).unwrap_err().contains("non-finite"));
+    }
+
+    #[test]
+    fn after_a_step_u_holds_its_sample_until_a_new_measurement_is_set() {
+        // The command the observer's prediction assumed over [t, t + H) is the step's sample;
+        // a get before the next y would otherwise correct the new prediction with the old y.
+        let u = |m: &mut ControllerModel, t: f64| (0..6).map(|i| m.get(Role::U(i), t).unwrap()).collect::<Vec<_>>();
+        let y1 = y0() + Vector6::new(0.05, -0.02, 0.01, 1e-3, 0.0, 2e-3);
+        let mut held = ControllerModel::new();
+        held.initialize(0.0).unwrap();
+        let sample = u(&mut held, 0.0);
+        held.do_step(0.0, 0.01).unwrap();
+        assert_eq!(u(&mut held, 0.01), sample, "held");
+        let mut lazy = held.clone();
+        lazy.set(Role::HoldOutput, Value::Boolean(false));
+        lazy.held = None;
+        let stale = u(&mut lazy, 0.01);
+        assert_ne!(stale, sample, "without the hold: the previous y corrected at the new time");
+        // Setting y (even to the value it has) is a new measurement: the sample at t + H.
+        held.set(Role::Y(0), Value::Real(y0()[0]));
+        assert_eq!(u(&mut held, 0.01), stale);
+        for i in 0..6 {
+            held.set(Role::Y(i), Value::Real(y1[i]));
+            lazy.set(Role::Y(i), Value::Real(y1[i]));
+        }
+        assert_eq!(u(&mut held, 0.01), u(&mut lazy, 0.01));
+        assert_ne!(u(&mut held, 0.01), stale);
     }
 
     #[test]

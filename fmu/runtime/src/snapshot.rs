@@ -13,8 +13,9 @@ use crate::variable::Table;
 pub const MAGIC: [u8; 16] = *b"STRATO-FMU-STATE";
 /// Format version (bump when the layout changes). 2: the controller's state carries the last
 /// committed interval. 3: typed states through one codec (flags are bytes, optional parts
-/// tagged, parameters in the order of core's parameter table).
-pub const VERSION: u32 = 3;
+/// tagged, parameters in the order of core's parameter table). 4: the controller's hold_output
+/// and its held sample.
+pub const VERSION: u32 = 4;
 
 /// Everything an instance needs to resume: FMI phase, time, the model (variables and state).
 #[derive(Debug, Clone)]
@@ -139,9 +140,9 @@ mod tests {
         assert!(Snapshot::<ControllerModel>::decode(&bad, &table).unwrap_err().contains("checksum"));
         // A state written by the previous layout is refused by its version.
         let mut old = bytes.clone();
-        old[16..20].copy_from_slice(&2u32.to_le_bytes());
+        old[16..20].copy_from_slice(&(VERSION - 1).to_le_bytes());
         let e = Snapshot::<ControllerModel>::decode(&old, &table).unwrap_err();
-        assert!(e.contains("version 2, this FMU reads version 3"), "{e}");
+        assert!(e.contains(&format!("version {}, this FMU reads version {VERSION}", VERSION - 1)), "{e}");
         let at = AirshipModel::table();
         let ship = Snapshot::new(Phase::Instantiated, 0.0, 0.0, None, AirshipModel::new()).encode(&at);
         assert!(Snapshot::<ControllerModel>::decode(&ship, &table).unwrap_err().contains("StratoAirship"));
