@@ -7,23 +7,12 @@
  * it was. Prints one line per failed check and "N passed, M failed" at the end.
  */
 #include "strato.h"
+#include "check.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
-
-static int passed = 0, failed = 0;
-
-#define CHECK(cond, what)                                                   \
-    do {                                                                    \
-        if (cond) {                                                         \
-            passed++;                                                       \
-        } else {                                                            \
-            failed++;                                                       \
-            fprintf(stderr, "FAILED %s:%d: %s\n", __FILE__, __LINE__, what); \
-        }                                                                   \
-    } while (0)
 
 /* The status, and a message that says something specific about it. */
 #define EXPECT(call, status)                                                               \
@@ -33,6 +22,21 @@ static int passed = 0, failed = 0;
         CHECK(got_ == (status), #call " returns " #status);                                \
         CHECK(msg_ != NULL && strlen(msg_) >= 2 && strcmp(msg_, "unknown status") != 0,    \
               #call " has a message");                                                     \
+    } while (0)
+
+/* f(handle, out) refuses a NULL in either place. */
+#define EXPECT_NULLS(f, handle, out)                          \
+    do {                                                      \
+        EXPECT(f(NULL, out), STRATO_STATUS_NULL_ARGUMENT);    \
+        EXPECT(f(handle, NULL), STRATO_STATUS_NULL_ARGUMENT); \
+    } while (0)
+
+/* f(handle, scalars..., in, out) refuses a NULL in each pointer place. */
+#define EXPECT_NULL_EACH(f, handle, in, out, ...)                               \
+    do {                                                                        \
+        EXPECT(f(NULL, __VA_ARGS__, in, out), STRATO_STATUS_NULL_ARGUMENT);     \
+        EXPECT(f(handle, __VA_ARGS__, NULL, out), STRATO_STATUS_NULL_ARGUMENT); \
+        EXPECT(f(handle, __VA_ARGS__, in, NULL), STRATO_STATUS_NULL_ARGUMENT);  \
     } while (0)
 
 static const double Y0[6] = {-40.0, 460.0, -19960.0, 0.0, 0.0, 0.0};
@@ -86,35 +90,21 @@ static void null_arguments(void) {
     EXPECT(strato_controller_new(NULL, &c, NULL), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_new(&cfg, NULL, NULL), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_reset(NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_step(NULL, 0.0, Y0, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_step(c, 0.0, NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_step(c, 0.0, Y0, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_step_at(NULL, 0.0, 1e-2, Y0, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_step_at(c, 0.0, 1e-2, NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_step_at(c, 0.0, 1e-2, Y0, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_tracking_error(NULL, 0.0, Y0, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_tracking_error(c, 0.0, NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_tracking_error(c, 0.0, Y0, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT_NULL_EACH(strato_controller_step, c, Y0, v, 0.0);
+    EXPECT_NULL_EACH(strato_controller_step_at, c, Y0, v, 0.0, 1e-2);
+    EXPECT_NULL_EACH(strato_controller_tracking_error, c, Y0, v, 0.0);
     EXPECT(strato_controller_set_reference(NULL, v, v, v), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_set_reference(c_ext, NULL, v, v), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_set_reference(c_ext, v, NULL, v), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_set_reference(c_ext, v, v, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_x1_hat(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_x1_hat(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_x2_hat(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_x2_hat(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_d_hat(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_d_hat(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_e1(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_e1(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_s(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_s(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_u_raw(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_u_raw(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_u(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_u(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_max_sample_time(NULL, &x), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_max_sample_time(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT_NULLS(strato_controller_x1_hat, c, v);
+    EXPECT_NULLS(strato_controller_x2_hat, c, v);
+    EXPECT_NULLS(strato_controller_d_hat, c, v);
+    EXPECT_NULLS(strato_controller_e1, c, v);
+    EXPECT_NULLS(strato_controller_s, c, v);
+    EXPECT_NULLS(strato_controller_u_raw, c, v);
+    EXPECT_NULLS(strato_controller_u, c, v);
+    EXPECT_NULLS(strato_controller_max_sample_time, c, &x);
     EXPECT(strato_controller_last_error(NULL, buf, sizeof buf), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_last_error(c, NULL, sizeof buf), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_controller_sampling_advice(NULL, 1e-2, buf, sizeof buf), STRATO_STATUS_NULL_ARGUMENT);
@@ -126,27 +116,17 @@ static void null_arguments(void) {
     EXPECT(strato_airship_reset(NULL), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_airship_step(NULL, 0.0, v, 1e-3), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_airship_step(a, 0.0, NULL, 1e-3), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_set_extra_disturbance(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_set_extra_disturbance(a, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_x1(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_x1(a, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_nu(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_nu(a, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_x2(NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_airship_x2(a, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT_NULLS(strato_airship_set_extra_disturbance, a, v);
+    EXPECT_NULLS(strato_airship_x1, a, v);
+    EXPECT_NULLS(strato_airship_nu, a, v);
+    EXPECT_NULLS(strato_airship_x2, a, v);
     EXPECT(strato_airship_last_error(NULL, buf, sizeof buf), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_airship_last_error(a, NULL, sizeof buf), STRATO_STATUS_NULL_ARGUMENT);
 
     EXPECT(strato_metrics_new(1e-3, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_record(NULL, 0.0, v, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_record(m, 0.0, NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_record(m, 0.0, v, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_record_over(NULL, 0.0, 1e-2, v, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_record_over(m, 0.0, 1e-2, NULL, v), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_record_over(m, 0.0, 1e-2, v, NULL), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_finish(NULL, 1.0, v, &metrics), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_finish(m, 1.0, NULL, &metrics), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_metrics_finish(m, 1.0, v, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT_NULL_EACH(strato_metrics_record, m, v, v, 0.0);
+    EXPECT_NULL_EACH(strato_metrics_record_over, m, v, v, 0.0, 1e-2);
+    EXPECT_NULL_EACH(strato_metrics_finish, m, v, &metrics, 1.0);
     EXPECT(strato_model_preset(NULL, &params), STRATO_STATUS_NULL_ARGUMENT);
     EXPECT(strato_model_preset("strato80", NULL), STRATO_STATUS_NULL_ARGUMENT);
 
@@ -442,8 +422,7 @@ static void restart_on_a_jump(void) {
     CHECK(c != NULL && fresh != NULL, "controllers built");
     EXPECT(strato_controller_restarted(c, &restarted), STRATO_STATUS_NO_SAMPLE);
     CHECK(restarted == 7, "restarted not written before the first step");
-    EXPECT(strato_controller_restarted(NULL, &restarted), STRATO_STATUS_NULL_ARGUMENT);
-    EXPECT(strato_controller_restarted(c, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT_NULLS(strato_controller_restarted, c, &restarted);
     EXPECT(strato_controller_step(c, 0.0, zeros, u), STRATO_STATUS_OK);
     EXPECT(strato_controller_restarted(c, &restarted), STRATO_STATUS_OK);
     CHECK(restarted == 0, "the first sample is a start, not a restart");

@@ -15,6 +15,7 @@
  * numbers must not change.
  */
 #include "strato.h"
+#include "trace.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -39,12 +40,20 @@ static void print_number(double x) {
     }
 }
 
+/* `"key": x, ` */
+static void print_scalar(const char *key, double x) {
+    printf("\"%s\": ", key);
+    print_number(x);
+    printf(", ");
+}
+
+/* `"key": [v0, ..., v5], ` */
 static void print_array(const char *key, const double v[6]) {
     int i;
     printf("\"%s\": [", key);
     for (i = 0; i < 6; i++) {
         print_number(v[i]);
-        printf(i < 5 ? ", " : "]");
+        printf(i < 5 ? ", " : "], ");
     }
 }
 
@@ -59,48 +68,23 @@ static void print_bits(const char *key, const double *v, int n, int last) {
     printf(last ? "" : ", ");
 }
 
-/* FNV-1a over the bytes of six doubles (their bit patterns, byte order of the machine: both
- * targets compared here are little-endian). */
-static uint64_t digest(uint64_t h, const double v[6]) {
-    const unsigned char *b = (const unsigned char *)v;
-    size_t i;
-    for (i = 0; i < 6 * sizeof(double); i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 static void print_result(const strato_metrics *m, const double x1[6], const double x2_hat[6], const double u[6],
                          uint64_t trace) {
+    static const char *const names[8] = {"iae_pos",   "iae_att",    "itae_pos",  "itae_att",
+                                         "ise_force", "ise_torque", "settle_1m", "settle_0p1m"};
     const double *e = m->final_error;
     const double scalars[8] = {m->iae_pos, m->iae_att, m->itae_pos, m->itae_att,
                                m->ise_force, m->ise_torque, m->settle_1m, m->settle_0p1m};
-    printf("{\"iae_pos\": ");
-    print_number(m->iae_pos);
-    printf(", \"iae_att\": ");
-    print_number(m->iae_att);
-    printf(", \"itae_pos\": ");
-    print_number(m->itae_pos);
-    printf(", \"itae_att\": ");
-    print_number(m->itae_att);
-    printf(", \"ise_force\": ");
-    print_number(m->ise_force);
-    printf(", \"ise_torque\": ");
-    print_number(m->ise_torque);
-    printf(", ");
+    int i;
+    /* The keys in the order of `strato simulate --json`. */
+    printf("{");
+    for (i = 0; i < 6; i++) print_scalar(names[i], scalars[i]);
     print_array("final_error", m->final_error);
-    printf(", \"settle_1m\": ");
-    print_number(m->settle_1m);
-    printf(", \"settle_0p1m\": ");
-    print_number(m->settle_0p1m);
-    printf(", ");
+    for (i = 6; i < 8; i++) print_scalar(names[i], scalars[i]);
     print_array("peak_u", m->peak_u);
-    printf(", ");
     print_array("tv_u", m->tv_u);
-    printf(", \"final_position_error\": ");
-    print_number(sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
-    printf(", \"bits\": {");
+    print_scalar("final_position_error", sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
+    printf("\"bits\": {");
     print_bits("scalars", scalars, 8, 0);
     print_bits("final_error", m->final_error, 6, 0);
     print_bits("peak_u", m->peak_u, 6, 0);
@@ -126,7 +110,7 @@ int main(int argc, char **argv) {
     double y[6], u[6] = {0}, e[6], x2_hat[6], t = 0.0;
     long k, steps;
     int ok = 1;
-    uint64_t trace = 0xcbf29ce484222325ULL;
+    uint64_t trace = TRACE_START;
 
     if (!check(strato_controller_config_default(&cfg, sizeof cfg), "strato_controller_config_default")) return 1;
     if (strcmp(law, "bsmc") == 0) {

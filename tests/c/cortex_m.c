@@ -16,6 +16,7 @@
  */
 #define STRATO_NO_STD
 #include "strato.h"
+#include "trace.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -117,16 +118,6 @@ static strato_metrics_storage acc_memory;
 static double ys[SAMPLES][6], ts[SAMPLES];
 static int samples = SAMPLES;
 
-static uint64_t digest(uint64_t h, const double v[6]) {
-    const unsigned char *b = (const unsigned char *)v;
-    size_t i;
-    for (i = 0; i < 6 * sizeof(double); i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 static int make_controller(void *memory, int law, int observer, strato_controller **c) {
     strato_controller_config cfg;
     if (strato_controller_config_default(&cfg, sizeof cfg) != STRATO_STATUS_OK) return 0;
@@ -144,7 +135,7 @@ static int closed_loop(int law, int observer) {
     strato_airship_config acfg;
     strato_metrics r;
     double y[6], u[6] = {0}, e[6], x2_hat[6], t = 0.0;
-    uint64_t trace = 0xcbf29ce484222325ULL;
+    uint64_t trace = TRACE_START;
     int k;
     if (!make_controller(&ctrl_memory, law, observer, &c) || strato_airship_config_default(&acfg, sizeof acfg) != STRATO_STATUS_OK ||
         strato_airship_init(&ship_memory, sizeof ship_memory, &acfg, &a, NULL) != STRATO_STATUS_OK ||

@@ -7,22 +7,11 @@
  * native run, then "diverged: N passed, M failed".
  */
 #include "strato.h"
+#include "check.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-static int passed = 0, failed = 0;
-
-#define CHECK(cond, what)                                                   \
-    do {                                                                    \
-        if (cond) {                                                         \
-            passed++;                                                       \
-        } else {                                                            \
-            failed++;                                                       \
-            fprintf(stderr, "FAILED %s:%d: %s\n", __FILE__, __LINE__, what); \
-        }                                                                   \
-    } while (0)
 
 int main(void) {
     const double dt = 0.2;

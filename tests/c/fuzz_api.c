@@ -134,6 +134,17 @@ static int untouched(const canary_buf *b, size_t from) {
         if (b->bytes[i] != CANARY) return 0;
     return 1;
 }
+/* A text out-parameter of len bytes: on success NUL-terminated within len and nothing written
+ * past it; with len 0 or on failure untouched. */
+static void check_text(strato_status s, const canary_buf *b, size_t len, const char *fn) {
+    if (s == STRATO_STATUS_OK && len > 0) {
+        size_t n = strnlen((const char *)b->bytes, len);
+        check(n < len, fn, "NUL within len");
+        check(untouched(b, n + 1), fn, "wrote past the text");
+    } else {
+        check(untouched(b, 0), fn, "written with len 0 or on failure");
+    }
+}
 /* The pointer to pass: NULL sometimes. */
 static void *maybe(void *p) { return chance(8) ? NULL : p; }
 
@@ -158,6 +169,18 @@ static int live_slot(void **pool) {
         if (pool[(start + i) % MAX_HANDLES] != NULL) return (start + i) % MAX_HANDLES;
     return -1;
 }
+/* The handle a call gets: a live one of the pool (its slot in *slot, -1 if none), NULL sometimes. */
+static void *pick(void **pool, int *slot) {
+    *slot = live_slot(pool);
+    return *slot >= 0 && !chance(5) ? pool[*slot] : NULL;
+}
+/* Frees the handle (NULL is fine too) and forgets it in its pool. */
+#define RELEASE(free_fn, h, pool, slot) \
+    do {                                \
+        free_fn(h);                     \
+        count_void(#free_fn);           \
+        if ((h) != NULL) pool[slot] = NULL; \
+    } while (0)
 
 /* ---- configs ---- */
 #define DOUBLE_FIELD(s, f) {offsetof(s, f), sizeof(((s *)0)->f) / sizeof(double)}
@@ -381,8 +404,8 @@ static estimates estimates_of(const strato_controller *c) {
 }
 
 static void call_controller(void) {
-    int slot = live_slot((void **)ctrls);
-    strato_controller *c = slot >= 0 && !chance(5) ? ctrls[slot] : NULL;
+    int slot;
+    strato_controller *c = (strato_controller *)pick((void **)ctrls, &slot);
     canary_buf b;
     double y[6], v[6], w[6], dt = any_interval();
     estimates before, after;
@@ -484,26 +507,17 @@ static void call_controller(void) {
         } else {
             s = expect(strato_controller_last_error(c, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_controller_last_error");
         }
-        if (s == STRATO_STATUS_OK && len > 0) {
-            size_t n = strnlen((const char *)b.bytes, len);
-            check(n < len, "controller text", "NUL within len");
-            check(untouched(&b, n + 1), "controller text", "wrote past the text");
-        } else {
-            check(untouched(&b, 0), "controller text", "written with len 0 or on failure");
-        }
+        check_text(s, &b, len, "controller text");
         return;
     default:
-        /* Free (NULL is fine too). */
-        strato_controller_free(c);
-        count_void("strato_controller_free");
-        if (c != NULL) ctrls[slot] = NULL;
+        RELEASE(strato_controller_free, c, ctrls, slot);
         return;
     }
 }
 
 static void call_airship(void) {
-    int slot = live_slot((void **)ships);
-    strato_airship *a = slot >= 0 && !chance(5) ? ships[slot] : NULL;
+    int slot;
+    strato_airship *a = (strato_airship *)pick((void **)ships, &slot);
     canary_buf b;
     double u[6], x_before[6], nu_before[6], x_after[6], nu_after[6];
     strato_status s;
@@ -551,24 +565,17 @@ static void call_airship(void) {
     case 6:
         len = chance(10) ? 0 : below(600);
         s = expect(strato_airship_last_error(a, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_airship_last_error");
-        if (s == STRATO_STATUS_OK && len > 0) {
-            size_t n = strnlen((const char *)b.bytes, len);
-            check(n < len && untouched(&b, n + 1), "strato_airship_last_error", "text within len");
-        } else {
-            check(untouched(&b, 0), "strato_airship_last_error", "out");
-        }
+        check_text(s, &b, len, "strato_airship_last_error");
         return;
     default:
-        strato_airship_free(a);
-        count_void("strato_airship_free");
-        if (a != NULL) ships[slot] = NULL;
+        RELEASE(strato_airship_free, a, ships, slot);
         return;
     }
 }
 
 static void call_metrics(void) {
-    int slot = live_slot((void **)accs);
-    strato_metrics_accumulator *m = slot >= 0 && !chance(5) ? accs[slot] : NULL;
+    int slot;
+    strato_metrics_accumulator *m = (strato_metrics_accumulator *)pick((void **)accs, &slot);
     canary_buf b;
     double e[6], u[6];
     strato_status s;
@@ -595,9 +602,7 @@ static void call_metrics(void) {
         check(untouched(&b, s == STRATO_STATUS_OK ? sizeof(strato_metrics) : 0), "strato_metrics_finish", "out");
         return;
     default:
-        strato_metrics_free(m);
-        count_void("strato_metrics_free");
-        if (m != NULL) accs[slot] = NULL;
+        RELEASE(strato_metrics_free, m, accs, slot);
         return;
     }
 }
