@@ -3,10 +3,9 @@
 //! d (added to the paper disturbance); outputs x1, nu and x2 = R nu. doStep(t, H) is
 //! `Plant::advance(t, state, u, H, max_step)` with the native simulation's divergence bound on
 //! nu; a refused step (singular attitude, non-finite or diverged state) changes nothing.
-use crate::codec::{Codec, Reader, Writer};
 use crate::controller::push_model_parameters;
 use crate::model::{Model, ModelError};
-use crate::variable::{Causality as C, Table, Unit, Value, Variability as V};
+use crate::variable::{Causality as C, Channels, Table, Unit, Value, Variability as V};
 use strato_core::schema::MODEL;
 use strato_core::{ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, Vector6, AXES, INPUTS};
 
@@ -72,7 +71,7 @@ impl Model for AirshipModel {
     const IDENTIFIER: &'static str = "StratoAirship";
     const DESCRIPTION: &'static str =
         "6-DOF stratospheric airship (docs/model.md) with the paper's lumped disturbance, for closed-loop co-simulation";
-    // The same experiment as the controller's, so that a loop of the two runs with both defaults.
+    // The controller's step, so that a loop of the two runs with both defaults.
     const STEP_SIZE: f64 = 0.01;
     const STOP_TIME: f64 = 200.0;
 
@@ -81,65 +80,53 @@ impl Model for AirshipModel {
     fn table() -> Table<Role> {
         let init = InitialState::default().state();
         let mut t = Table::new();
-        for i in 0..6 {
-            t.push(
-                format!("u.{}", INPUTS[i]),
+        let channels = |name, causality, units, description, role| Channels {
+            name,
+            causality,
+            variability: V::Continuous,
+            units,
+            start: [0.0; 6],
+            description,
+            role,
+        };
+        for group in [
+            channels(
+                |i| format!("u.{}", INPUTS[i]),
                 C::Input,
-                V::Continuous,
-                Unit::INPUT[i],
-                Value::Real(0.0),
-                format!("applied input {} (body frame; not saturated here)", INPUTS[i]),
-                "",
-                Role::U(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("d.{}", AXES[i]),
+                Unit::INPUT,
+                |i| format!("applied input {} (body frame; not saturated here)", INPUTS[i]),
+                Role::U,
+            ),
+            channels(
+                |i| format!("d.{}", AXES[i]),
                 C::Input,
-                V::Continuous,
-                Unit::ACCELERATION[i],
-                Value::Real(0.0),
-                format!("extra lumped disturbance on d2{}/dt2, added to D(t)", AXES[i]),
-                "",
-                Role::D(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                AXES[i],
+                Unit::ACCELERATION,
+                |i| format!("extra lumped disturbance on d2{}/dt2, added to D(t)", AXES[i]),
+                Role::D,
+            ),
+            channels(
+                |i| AXES[i].to_string(),
                 C::Output,
-                V::Continuous,
-                Unit::X1[i],
-                Value::Real(0.0),
-                format!("{} (x1: earth-frame position and attitude)", AXES[i]),
-                "",
-                Role::X1(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                BODY[i],
+                Unit::X1,
+                |i| format!("{} (x1: earth-frame position and attitude)", AXES[i]),
+                Role::X1,
+            ),
+            channels(
+                |i| BODY[i].to_string(),
                 C::Output,
-                V::Continuous,
-                Unit::X2[i],
-                Value::Real(0.0),
-                format!("body velocity {} (nu)", BODY[i]),
-                "",
-                Role::Nu(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("d{}", AXES[i]),
+                Unit::X2,
+                |i| format!("body velocity {} (nu)", BODY[i]),
+                Role::Nu,
+            ),
+            channels(
+                |i| format!("d{}", AXES[i]),
                 C::Output,
-                V::Continuous,
-                Unit::X2[i],
-                Value::Real(0.0),
-                format!("d{}/dt (x2 = R nu)", AXES[i]),
-                "",
-                Role::X2(i),
-            );
+                Unit::X2,
+                |i| format!("d{}/dt (x2 = R nu)", AXES[i]),
+                Role::X2,
+            ),
+        ] {
+            t.push_channels(group);
         }
         for i in 0..12 {
             let (value, unit) = if i < 6 { (init.x1[i], Unit::X1[i]) } else { (init.nu[i - 6], Unit::X2[i - 6]) };
@@ -302,30 +289,16 @@ pub struct SavedAirship {
     pub state: PlantState,
 }
 
-impl Codec for SavedAirship {
-    fn put(&self, w: &mut Writer) {
-        self.params.put(w);
-        self.initial.put(w);
-        self.paper_disturbance.put(w);
-        self.max_step.put(w);
-        self.u.put(w);
-        self.d.put(w);
-        self.built.put(w);
-        self.state.put(w);
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(Self {
-            params: ModelParams::take(r)?,
-            initial: <[f64; 12]>::take(r)?,
-            paper_disturbance: bool::take(r)?,
-            max_step: f64::take(r)?,
-            u: Vector6::take(r)?,
-            d: Vector6::take(r)?,
-            built: bool::take(r)?,
-            state: PlantState::take(r)?,
-        })
-    }
-}
+crate::codec_struct!(SavedAirship {
+    params: ModelParams,
+    initial: [f64; 12],
+    paper_disturbance: bool,
+    max_step: f64,
+    u: Vector6,
+    d: Vector6,
+    built: bool,
+    state: PlantState,
+});
 
 impl crate::model::Feedthrough for AirshipModel {
     /// Every output is state: u and d act only through the step.

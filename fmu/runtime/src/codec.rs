@@ -64,31 +64,36 @@ impl Codec for u8 {
     }
 }
 
-impl Codec for u32 {
-    fn put(&self, w: &mut Writer) {
-        w.bytes.extend_from_slice(&self.to_le_bytes());
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes")))
-    }
+/// Little-endian fixed-width integers.
+macro_rules! codec_le {
+    ($($t:ty),*) => {$(
+        impl Codec for $t {
+            fn put(&self, w: &mut Writer) {
+                w.bytes.extend_from_slice(&self.to_le_bytes());
+            }
+            fn take(r: &mut Reader) -> Result<Self, String> {
+                const N: usize = core::mem::size_of::<$t>();
+                Ok(<$t>::from_le_bytes(r.take(N)?.try_into().expect("N bytes")))
+            }
+        }
+    )*};
 }
+codec_le!(u32, i32, u64);
 
-impl Codec for i32 {
-    fn put(&self, w: &mut Writer) {
-        w.bytes.extend_from_slice(&self.to_le_bytes());
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(i32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes")))
-    }
-}
-
-impl Codec for u64 {
-    fn put(&self, w: &mut Writer) {
-        w.bytes.extend_from_slice(&self.to_le_bytes());
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes")))
-    }
+/// A struct encoded as its fields in the order listed (the order is the layout; keep it the
+/// declaration order so that reading the struct tells the format).
+#[macro_export]
+macro_rules! codec_struct {
+    ($t:ty { $($field:ident: $ft:ty),* $(,)? }) => {
+        impl $crate::codec::Codec for $t {
+            fn put(&self, w: &mut $crate::codec::Writer) {
+                $($crate::codec::Codec::put(&self.$field, w);)*
+            }
+            fn take(r: &mut $crate::codec::Reader) -> Result<Self, String> {
+                Ok(Self { $($field: <$ft as $crate::codec::Codec>::take(r)?),* })
+            }
+        }
+    };
 }
 
 impl Codec for f64 {
@@ -217,45 +222,16 @@ impl Codec for ModelParams {
     }
 }
 
-impl Codec for ReferencePoint {
-    fn put(&self, w: &mut Writer) {
-        self.pos.put(w);
-        self.vel.put(w);
-        self.acc.put(w);
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(ReferencePoint { pos: Vector6::take(r)?, vel: Vector6::take(r)?, acc: Vector6::take(r)? })
-    }
-}
-
-impl Codec for ControllerState {
-    fn put(&self, w: &mut Writer) {
-        for v in [&self.x1_hat, &self.x2_hat, &self.d_hat, &self.lambda1, &self.lambda2] {
-            v.put(w);
-        }
-        self.interval.put(w);
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(ControllerState {
-            x1_hat: Vector6::take(r)?,
-            x2_hat: Vector6::take(r)?,
-            d_hat: Vector6::take(r)?,
-            lambda1: Vector6::take(r)?,
-            lambda2: Vector6::take(r)?,
-            interval: f64::take(r)?,
-        })
-    }
-}
-
-impl Codec for PlantState {
-    fn put(&self, w: &mut Writer) {
-        self.x1.put(w);
-        self.nu.put(w);
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(PlantState { x1: Vector6::take(r)?, nu: Vector6::take(r)? })
-    }
-}
+codec_struct!(ReferencePoint { pos: Vector6, vel: Vector6, acc: Vector6 });
+codec_struct!(ControllerState {
+    x1_hat: Vector6,
+    x2_hat: Vector6,
+    d_hat: Vector6,
+    lambda1: Vector6,
+    lambda2: Vector6,
+    interval: f64,
+});
+codec_struct!(PlantState { x1: Vector6, nu: Vector6 });
 
 #[cfg(test)]
 mod tests {

@@ -4,9 +4,8 @@
 //! doStep; core caches it until t, y or the reference change) and `commit(H)` in doStep. After a
 //! step, u and err hold that step's sample until an input is set (`hold_output`, default true;
 //! fmu/README.md, "When u is computed"). No control logic here.
-use crate::codec::{Codec, Reader, Writer};
 use crate::model::{Model, ModelError};
-use crate::variable::{Causality as C, Table, Unit, Value, Variability as V};
+use crate::variable::{Causality as C, Channels, Table, Unit, Value, Variability as V};
 use strato_core::controller::REACQUIRE_DISTANCE;
 use strato_core::schema::{self, Kind, Parameter, CONTROLLER, CONTROLLER_INITIAL, MODEL, REFERENCE_SOURCE_CODES};
 use strato_core::{
@@ -196,114 +195,93 @@ impl Model for ControllerModel {
     #[allow(clippy::needless_range_loop)]
     fn table() -> Table<Role> {
         let d = ControllerConfig::default();
-        let y0 = y0();
         let mut t = Table::new();
-        for i in 0..6 {
-            t.push(
-                format!("y.{}", AXES[i]),
-                C::Input,
-                V::Continuous,
-                Unit::X1[i],
-                Value::Real(y0[i]),
-                format!("measured {} (x1)", AXES[i]),
-                "",
-                Role::Y(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("ref.{}", AXES[i]),
-                C::Input,
-                V::Continuous,
-                Unit::X1[i],
-                Value::Real(0.0),
-                format!("reference {} (x1_d); read only when reference_source = 2", AXES[i]),
-                "",
-                Role::RefPos(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("ref.d{}", AXES[i]),
-                C::Input,
-                V::Continuous,
-                Unit::X2[i],
-                Value::Real(0.0),
-                format!("reference rate d{}/dt; read only when reference_source = 2", AXES[i]),
-                "",
-                Role::RefVel(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("ref.dd{}", AXES[i]),
-                C::Input,
-                V::Continuous,
-                Unit::ACCELERATION[i],
-                Value::Real(0.0),
-                format!("reference acceleration d2{}/dt2; read only when reference_source = 2", AXES[i]),
-                "",
-                Role::RefAcc(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("u.{}", INPUTS[i]),
-                C::Output,
-                V::Discrete,
-                Unit::INPUT[i],
-                Value::Real(0.0),
-                format!("saturated command {} (body frame), held over the step", INPUTS[i]),
-                "",
-                Role::U(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("est.d{}", AXES[i]),
-                C::Output,
-                V::Discrete,
-                Unit::X2[i],
-                Value::Real(0.0),
-                format!(
-                    "observer estimate x2_hat of d{}/dt between samples (a priori: predicted to the FMU time)",
-                    AXES[i]
-                ),
-                "",
-                Role::EstVel(i),
-            );
-        }
-        let dist_names = ["Dx", "Dy", "Dz", "Dphi", "Dtheta", "Dpsi"];
-        for i in 0..6 {
-            t.push(
-                format!("est.{}", dist_names[i]),
-                C::Output,
-                V::Discrete,
-                Unit::ACCELERATION[i],
-                Value::Real(0.0),
-                format!(
-                    "observer estimate D_hat of the lumped disturbance, {} channel, between samples (a priori)",
-                    AXES[i]
-                ),
-                "",
-                Role::EstDist(i),
-            );
-        }
-        for i in 0..6 {
-            t.push(
-                format!("err.{}", AXES[i]),
-                C::Output,
-                V::Discrete,
-                Unit::X1[i],
-                Value::Real(0.0),
-                format!(
-                    "tracking error e1 = y - x1_d, {}{}",
-                    AXES[i],
-                    if i == 5 { " (wrapped to [-pi, pi))" } else { "" }
-                ),
-                "",
-                Role::Err(i),
-            );
+        let inputs = |name, units, start, description, role| Channels {
+            name,
+            causality: C::Input,
+            variability: V::Continuous,
+            units,
+            start,
+            description,
+            role,
+        };
+        let outputs = |name, units, description, role| Channels {
+            name,
+            causality: C::Output,
+            variability: V::Discrete,
+            units,
+            start: [0.0; 6],
+            description,
+            role,
+        };
+        for group in [
+            inputs(
+                |i| format!("y.{}", AXES[i]),
+                Unit::X1,
+                y0().into(),
+                |i| format!("measured {} (x1)", AXES[i]),
+                Role::Y,
+            ),
+            inputs(
+                |i| format!("ref.{}", AXES[i]),
+                Unit::X1,
+                [0.0; 6],
+                |i| format!("reference {} (x1_d); read only when reference_source = 2", AXES[i]),
+                Role::RefPos,
+            ),
+            inputs(
+                |i| format!("ref.d{}", AXES[i]),
+                Unit::X2,
+                [0.0; 6],
+                |i| format!("reference rate d{}/dt; read only when reference_source = 2", AXES[i]),
+                Role::RefVel,
+            ),
+            inputs(
+                |i| format!("ref.dd{}", AXES[i]),
+                Unit::ACCELERATION,
+                [0.0; 6],
+                |i| format!("reference acceleration d2{}/dt2; read only when reference_source = 2", AXES[i]),
+                Role::RefAcc,
+            ),
+            outputs(
+                |i| format!("u.{}", INPUTS[i]),
+                Unit::INPUT,
+                |i| format!("saturated command {} (body frame), held over the step", INPUTS[i]),
+                Role::U,
+            ),
+            outputs(
+                |i| format!("est.d{}", AXES[i]),
+                Unit::X2,
+                |i| {
+                    format!(
+                        "observer estimate x2_hat of d{}/dt between samples (a priori: predicted to the FMU time)",
+                        AXES[i]
+                    )
+                },
+                Role::EstVel,
+            ),
+            outputs(
+                |i| format!("est.{}", ["Dx", "Dy", "Dz", "Dphi", "Dtheta", "Dpsi"][i]),
+                Unit::ACCELERATION,
+                |i| {
+                    format!(
+                        "observer estimate D_hat of the lumped disturbance, {} channel, between samples (a priori)",
+                        AXES[i]
+                    )
+                },
+                Role::EstDist,
+            ),
+            outputs(
+                |i| format!("err.{}", AXES[i]),
+                Unit::X1,
+                |i| {
+                    let wrapped = if i == 5 { " (wrapped to [-pi, pi))" } else { "" };
+                    format!("tracking error e1 = y - x1_d, {}{wrapped}", AXES[i])
+                },
+                Role::Err,
+            ),
+        ] {
+            t.push_channels(group);
         }
         // Every setting of core's parameter table, in its order: name, unit, description,
         // allowed range, variability and default come from there.
@@ -564,42 +542,18 @@ pub struct SavedTracking {
     pub state: ControllerState,
 }
 
-impl Codec for SavedTracking {
-    fn put(&self, w: &mut Writer) {
-        self.initialized.put(w);
-        self.state.put(w);
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(Self { initialized: bool::take(r)?, state: ControllerState::take(r)? })
-    }
-}
-
-impl Codec for SavedController {
-    fn put(&self, w: &mut Writer) {
-        self.config.put(w);
-        self.codes.put(w);
-        self.reference_source.put(w);
-        self.y.put(w);
-        self.reference.put(w);
-        self.advised.put(w);
-        self.hold_output.put(w);
-        self.held.put(w);
-        self.controller.put(w);
-    }
-    fn take(r: &mut Reader) -> Result<Self, String> {
-        Ok(Self {
-            config: ControllerConfig::take(r)?,
-            codes: <[i32; SETTINGS]>::take(r)?,
-            reference_source: i32::take(r)?,
-            y: Vector6::take(r)?,
-            reference: ReferencePoint::take(r)?,
-            advised: bool::take(r)?,
-            hold_output: bool::take(r)?,
-            held: <Option<[Vector6; 2]> as Codec>::take(r)?,
-            controller: <Option<SavedTracking> as Codec>::take(r)?,
-        })
-    }
-}
+crate::codec_struct!(SavedTracking { initialized: bool, state: ControllerState });
+crate::codec_struct!(SavedController {
+    config: ControllerConfig,
+    codes: [i32; SETTINGS],
+    reference_source: i32,
+    y: Vector6,
+    reference: ReferencePoint,
+    advised: bool,
+    hold_output: bool,
+    held: Option<[Vector6; 2]>,
+    controller: Option<SavedTracking>,
+});
 
 impl crate::model::Feedthrough for ControllerModel {
     /// u and err are computed from y (and ref) at the same communication point; est is state.
@@ -615,6 +569,7 @@ impl crate::model::Feedthrough for ControllerModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::codec::{Codec, Reader, Writer};
     use crate::variable::Kind;
 
     #[test]

@@ -344,6 +344,26 @@ impl<R> Variable<R> {
     }
 }
 
+/// Six Real variables of one vector quantity, one per channel (axis or input): the shape most
+/// rows of both FMUs share. Channel i indexes the name, unit, start and role alike.
+#[derive(Debug, Clone, Copy)]
+pub struct Channels<R> {
+    /// The variable name of channel i.
+    pub name: fn(usize) -> String,
+    /// Input or output.
+    pub causality: Causality,
+    /// Continuous or discrete.
+    pub variability: Variability,
+    /// Unit per channel.
+    pub units: [Unit; 6],
+    /// Start value per channel.
+    pub start: [f64; 6],
+    /// The description of channel i.
+    pub description: fn(usize) -> String,
+    /// The role of channel i.
+    pub role: fn(usize) -> R,
+}
+
 /// All variables of one model, with O(1) lookup by (kind, value reference).
 #[derive(Debug, Clone)]
 pub struct Table<R> {
@@ -355,6 +375,22 @@ impl<R: Copy> Table<R> {
     /// An empty table.
     pub fn new() -> Self {
         Self { rows: Vec::new(), by_kind: [Vec::new(), Vec::new(), Vec::new()] }
+    }
+
+    /// Appends the six rows of `group`, channel by channel.
+    pub fn push_channels(&mut self, group: Channels<R>) {
+        for i in 0..6 {
+            self.push(
+                (group.name)(i),
+                group.causality,
+                group.variability,
+                group.units[i],
+                Value::Real(group.start[i]),
+                (group.description)(i),
+                "",
+                (group.role)(i),
+            );
+        }
     }
 
     /// Appends a row; its value reference is the next free one of its kind.
