@@ -58,6 +58,37 @@ enum Op {
     MadeUpPointer(u8),
 }
 
+impl Op {
+    /// The index of the instance the call is on (None: the calls that make or fake one).
+    fn instance(&self) -> Option<usize> {
+        match *self {
+            Op::Instantiate { .. } | Op::MadeUpPointer(_) => None,
+            Op::Free(i)
+            | Op::Logging(i, ..)
+            | Op::Setup(i, ..)
+            | Op::Enter(i)
+            | Op::Exit(i)
+            | Op::Terminate(i)
+            | Op::Reset(i)
+            | Op::GetReal(i, _)
+            | Op::GetInteger(i, _)
+            | Op::GetBoolean(i, _)
+            | Op::GetString(i, _)
+            | Op::SetReal(i, _)
+            | Op::SetInteger(i, _)
+            | Op::SetBoolean(i, _)
+            | Op::SetString(i, _)
+            | Op::DoStep(i, ..)
+            | Op::Status(i, ..)
+            | Op::Unsupported(i, _)
+            | Op::GetState(i, _)
+            | Op::SetState(i, _)
+            | Op::FreeState(i, _)
+            | Op::Serialize(i, ..) => Some(i),
+        }
+    }
+}
+
 fn real() -> impl Strategy<Value = f64> {
     prop_oneof![
         4 => -2.0e4..2.0e4f64,
@@ -285,16 +316,14 @@ impl<M: Model> Run<M> {
         true
     }
 
-    /// For a call on the state in slot `slot` from instance `k`: the slot's index, the instance's
-    /// handle and log length, and what the call must return (OK on a live state, Error on a freed
-    /// one). None while the importer holds no state.
-    fn on_state(&self, k: usize, slot: usize) -> Option<(usize, fmi2Component, usize, &'static [fmi2Status])> {
+    /// For a call on the state in slot `slot`: the slot's index and what the call must return (OK
+    /// on a live state, Error on a freed one). None while the importer holds no state.
+    fn on_state(&self, slot: usize) -> Option<(usize, &'static [fmi2Status])> {
         if self.states.is_empty() {
             return None;
         }
         let j = slot % self.states.len();
-        let want: &'static [fmi2Status] = if self.states[j].alive { &[OK] } else { &[ERROR] };
-        Some((j, self.insts[k].c, self.insts[k].log.len(), want))
+        Some((j, if self.states[j].alive { &[OK] } else { &[ERROR] }))
     }
 
     fn settable(&self, phase: Phase, causality: Causality, variability: Variability) -> bool {
@@ -336,12 +365,13 @@ impl<M: Model> Run<M> {
         if n == 0 {
             return self.instantiate(2, 0, true);
         }
+        // Every other call is on an instance: the one its index picks.
+        let k = pick(op.instance().expect("a call on an instance"));
+        let (c, before) = (self.insts[k].c, self.insts[k].log.len());
         match op {
             Op::Instantiate { .. } | Op::MadeUpPointer(_) => unreachable!(),
-            Op::Free(i) => self.free_instance(pick(*i)),
-            Op::Logging(i, on, which) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Free(_) => self.free_instance(k),
+            Op::Logging(_, on, which) => {
                 let cats: Vec<&std::ffi::CStr> = match which {
                     0 => vec![],
                     1 => vec![c"logEvents"],
@@ -359,9 +389,7 @@ impl<M: Model> Run<M> {
                     self.insts[k].quiet = true;
                 }
             }
-            Op::Setup(i, start, stop) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Setup(_, start, stop) => {
                 let s = unsafe {
                     api::setup_experiment::<M>(c, 0, 0.0, *start, stop.is_some() as i32, stop.unwrap_or(0.0))
                 };
@@ -372,18 +400,14 @@ impl<M: Model> Run<M> {
                     (inst.start, inst.time, inst.stop) = (*start, *start, *stop);
                 }
             }
-            Op::Enter(i) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Enter(_) => {
                 let s = unsafe { api::enter_initialization_mode::<M>(c) };
                 if self.check(k, Function::EnterInitializationMode, s, &[OK], before, "fmi2EnterInitializationMode") {
                     let inst = &mut self.insts[k];
                     (inst.phase, inst.time) = (Phase::InitializationMode, inst.start);
                 }
             }
-            Op::Exit(i) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Exit(_) => {
                 let s = unsafe { api::exit_initialization_mode::<M>(c) };
                 if self.check(
                     k,
@@ -396,17 +420,13 @@ impl<M: Model> Run<M> {
                     self.insts[k].phase = if s == OK { Phase::StepComplete } else { Phase::Error };
                 }
             }
-            Op::Terminate(i) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Terminate(_) => {
                 let s = unsafe { api::terminate::<M>(c) };
                 if self.check(k, Function::Terminate, s, &[OK], before, "fmi2Terminate") {
                     self.insts[k].phase = Phase::Terminated;
                 }
             }
-            Op::Reset(i) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Reset(_) => {
                 let s = unsafe { api::reset::<M>(c) };
                 if self.check(k, Function::Reset, s, &[OK], before, "fmi2Reset") {
                     let inst = &mut self.insts[k];
@@ -414,9 +434,7 @@ impl<M: Model> Run<M> {
                         (Phase::Instantiated, 0.0, 0.0, None, false);
                 }
             }
-            Op::GetReal(i, vrs) | Op::GetInteger(i, vrs) | Op::GetBoolean(i, vrs) | Op::GetString(i, vrs) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::GetReal(_, vrs) | Op::GetInteger(_, vrs) | Op::GetBoolean(_, vrs) | Op::GetString(_, vrs) => {
                 let (f, kind) = match op {
                     Op::GetReal(..) => (Function::GetReal, Some(Kind::Real)),
                     Op::GetInteger(..) => (Function::GetInteger, Some(Kind::Integer)),
@@ -448,27 +466,22 @@ impl<M: Model> Run<M> {
                     assert!(reals.iter().all(|&x| x.to_bits() == sentinel.to_bits()) && ints.iter().all(|&x| x == -7));
                 }
             }
-            Op::SetReal(i, pairs) => {
-                self.set(pick(*i), Function::SetReal, Kind::Real, pairs.iter().map(|(v, x)| (*v, Some(*x))).collect())
+            Op::SetReal(_, pairs) => {
+                self.set(k, Function::SetReal, Kind::Real, pairs.iter().map(|(v, x)| (*v, Some(*x))).collect())
             }
-            Op::SetInteger(i, pairs) => {
-                let k = pick(*i);
-                self.set(
-                    k,
-                    Function::SetInteger,
-                    Kind::Integer,
-                    pairs.iter().map(|(v, x)| (*v, Some(*x as f64))).collect(),
-                )
-            }
-            Op::SetBoolean(i, pairs) => self.set(
-                pick(*i),
+            Op::SetInteger(_, pairs) => self.set(
+                k,
+                Function::SetInteger,
+                Kind::Integer,
+                pairs.iter().map(|(v, x)| (*v, Some(*x as f64))).collect(),
+            ),
+            Op::SetBoolean(_, pairs) => self.set(
+                k,
                 Function::SetBoolean,
                 Kind::Boolean,
                 pairs.iter().map(|(v, x)| (*v, Some(*x as u8 as f64))).collect(),
             ),
-            Op::SetString(i, count) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::SetString(_, count) => {
                 let vrs = vec![0u32; *count];
                 let vals = vec![c"text".as_ptr(); *count];
                 let s = unsafe { api::set_string::<M>(c, vrs.as_ptr(), *count, vals.as_ptr()) };
@@ -481,10 +494,8 @@ impl<M: Model> Run<M> {
                     "fmi2SetString",
                 );
             }
-            Op::DoStep(i, offset, h) => {
-                let k = pick(*i);
-                let (c, before, time, stop) =
-                    (self.insts[k].c, self.insts[k].log.len(), self.insts[k].time, self.insts[k].stop);
+            Op::DoStep(_, offset, h) => {
+                let (time, stop) = (self.insts[k].time, self.insts[k].stop);
                 let t = time + offset;
                 let s = unsafe { api::do_step::<M>(c, t, *h, 1) };
                 let on_time = (t - time).abs() <= TIME_TOLERANCE * time.abs().max(1.0);
@@ -512,9 +523,7 @@ impl<M: Model> Run<M> {
                     self.calls += 1;
                 }
             }
-            Op::Status(i, which, kind) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Status(_, which, kind) => {
                 let (f, s, want): (Function, fmi2Status, &[fmi2Status]) = unsafe {
                     match which {
                         0 => {
@@ -557,9 +566,7 @@ impl<M: Model> Run<M> {
                 };
                 self.check(k, f, s, want, before, f.name());
             }
-            Op::Unsupported(i, which) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::Unsupported(_, which) => {
                 let f = [
                     Function::GetDirectionalDerivative,
                     Function::SetRealInputDerivatives,
@@ -569,9 +576,7 @@ impl<M: Model> Run<M> {
                 let s = unsafe { api::unsupported::<M>(c, f, "not provided") };
                 self.check(k, f, s, &[ERROR], before, f.name());
             }
-            Op::GetState(i, slot) => {
-                let k = pick(*i);
-                let (c, before) = (self.insts[k].c, self.insts[k].log.len());
+            Op::GetState(_, slot) => {
                 // An existing slot is updated in place; one past the end asks for a new state.
                 let j = slot % (self.states.len() + 1);
                 let mut p = self.states.get(j).map_or(std::ptr::null_mut(), |s| s.ptr);
@@ -589,9 +594,8 @@ impl<M: Model> Run<M> {
                     }
                 }
             }
-            Op::SetState(i, slot) => {
-                let k = pick(*i);
-                let Some((j, c, before, want)) = self.on_state(k, *slot) else { return };
+            Op::SetState(_, slot) => {
+                let Some((j, want)) = self.on_state(*slot) else { return };
                 let s = unsafe { api::set_fmu_state::<M>(c, self.states[j].ptr) };
                 if self.check(k, Function::SetFMUstate, s, want, before, "fmi2SetFMUstate") && s == OK {
                     let st = &self.states[j];
@@ -599,9 +603,8 @@ impl<M: Model> Run<M> {
                     (inst.phase, inst.time, inst.start, inst.stop) = (st.phase, st.time, st.start, st.stop);
                 }
             }
-            Op::FreeState(i, slot) => {
-                let k = pick(*i);
-                let Some((j, c, before, want)) = self.on_state(k, *slot) else { return };
+            Op::FreeState(_, slot) => {
+                let Some((j, want)) = self.on_state(*slot) else { return };
                 let mut p = self.states[j].ptr;
                 let s = unsafe { api::free_fmu_state::<M>(c, &mut p) };
                 if self.check(k, Function::FreeFMUstate, s, want, before, "fmi2FreeFMUstate") && s == OK {
@@ -609,9 +612,8 @@ impl<M: Model> Run<M> {
                     self.states[j].alive = false;
                 }
             }
-            Op::Serialize(i, slot, delta, corrupt) => {
-                let k = pick(*i);
-                let Some((j, c, before, want)) = self.on_state(k, *slot) else { return };
+            Op::Serialize(_, slot, delta, corrupt) => {
+                let Some((j, want)) = self.on_state(*slot) else { return };
                 let ptr = self.states[j].ptr;
                 let mut size = usize::MAX;
                 let s = unsafe { api::serialized_size::<M>(c, ptr, &mut size) };
