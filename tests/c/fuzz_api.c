@@ -92,6 +92,8 @@ static void any_vec6(double v[6], int near_trajectory) {
 #define BIT(s) (1ULL << ((s) == STRATO_STATUS_PANIC ? 63 : (s)))
 #define S_OK BIT(STRATO_STATUS_OK)
 #define S_NULL BIT(STRATO_STATUS_NULL_ARGUMENT)
+/* What a constructor from a config may return (init also BAD_STORAGE). */
+#define S_MAKE (S_OK | S_NULL | BIT(STRATO_STATUS_VERSION_MISMATCH) | BIT(STRATO_STATUS_INVALID_CONFIG))
 
 static void check(int cond, const char *fn, const char *what) {
     if (!cond) {
@@ -134,9 +136,10 @@ static int untouched(const canary_buf *b, size_t from) {
         if (b->bytes[i] != CANARY) return 0;
     return 1;
 }
-/* A text out-parameter of len bytes: on success NUL-terminated within len and nothing written
- * past it; with len 0 or on failure untouched. */
-static void check_text(strato_status s, const canary_buf *b, size_t len, const char *fn) {
+/* A call that writes a text into b (len bytes): its status, and the text on success
+ * NUL-terminated within len with nothing written past it; with len 0 or on failure untouched. */
+static void expect_text(strato_status call, uint64_t allowed, const char *fn, const canary_buf *b, size_t len) {
+    strato_status s = expect(call, allowed, fn);
     if (s == STRATO_STATUS_OK && len > 0) {
         size_t n = strnlen((const char *)b->bytes, len);
         check(n < len, fn, "NUL within len");
@@ -297,6 +300,25 @@ static void *storage_for(void *slot, size_t exact, size_t *size) {
     }
 }
 
+/* A constructor's handle: written on success (then kept in pool[slot]), untouched on failure. */
+static void keep(strato_status s, void *out, const void *sentinel, void **pool, int slot, const char *what) {
+    if (s == STRATO_STATUS_OK) {
+        check(out != sentinel && out != NULL, what, "handle written");
+        pool[slot] = out;
+    } else {
+        check(out == sentinel, what, "*out written on failure");
+    }
+}
+/* A constructor's config error: written only with INVALID_CONFIG, and then it says which field. */
+static void check_config_error(strato_status s, const strato_config_error *err, const strato_config_error *before,
+                               const char *what) {
+    if (s == STRATO_STATUS_INVALID_CONFIG && memcmp(err, before, sizeof *err) != 0) {
+        check(strncmp(err->message, "invalid ", 8) == 0 && err->field[0] != '\0', what, "config error text");
+    } else {
+        check(memcmp(err, before, sizeof *err) == 0, what, "error written without INVALID_CONFIG");
+    }
+}
+
 static void call_controller_make(void) {
     strato_controller_config cfg;
     strato_config_error err, err_before;
@@ -313,28 +335,16 @@ static void call_controller_make(void) {
         void *mem = storage_for(&ctrl_mem[slot], strato_controller_storage_size(), &size);
         s = expect(strato_controller_init(mem, size, (const strato_controller_config *)maybe(&cfg),
                                           (strato_controller **)maybe(&out), (strato_config_error *)maybe(&err)),
-                   S_OK | S_NULL | BIT(STRATO_STATUS_VERSION_MISMATCH) | BIT(STRATO_STATUS_INVALID_CONFIG) |
-                       BIT(STRATO_STATUS_BAD_STORAGE),
-                   "strato_controller_init");
+                   S_MAKE | BIT(STRATO_STATUS_BAD_STORAGE), "strato_controller_init");
         if (s == STRATO_STATUS_OK) check((void *)out == (void *)&ctrl_mem[slot], "strato_controller_init", "the handle is the storage");
     } else {
         s = expect(strato_controller_new((const strato_controller_config *)maybe(&cfg), (strato_controller **)maybe(&out),
                                          (strato_config_error *)maybe(&err)),
-                   S_OK | S_NULL | BIT(STRATO_STATUS_VERSION_MISMATCH) | BIT(STRATO_STATUS_INVALID_CONFIG),
-                   "strato_controller_new");
+                   S_MAKE, "strato_controller_new");
     }
-    if (s == STRATO_STATUS_OK) {
-        check(out != sentinel && out != NULL, "controller constructor", "handle written");
-        ctrls[slot] = out;
-        ctrl_t[slot] = 0.0;
-    } else {
-        check(out == sentinel, "controller constructor", "*out written on failure");
-    }
-    if (s == STRATO_STATUS_INVALID_CONFIG && memcmp(&err, &err_before, sizeof err) != 0) {
-        check(strncmp(err.message, "invalid ", 8) == 0 && err.field[0] != '\0', "controller constructor", "config error text");
-    } else {
-        check(memcmp(&err, &err_before, sizeof err) == 0, "controller constructor", "error written without INVALID_CONFIG");
-    }
+    keep(s, out, sentinel, (void **)ctrls, slot, "controller constructor");
+    if (s == STRATO_STATUS_OK) ctrl_t[slot] = 0.0;
+    check_config_error(s, &err, &err_before, "controller constructor");
 }
 
 static void call_airship_make(void) {
@@ -352,21 +362,14 @@ static void call_airship_make(void) {
         void *mem = storage_for(&ship_mem[slot], strato_airship_storage_size(), &size);
         s = expect(strato_airship_init(mem, size, (const strato_airship_config *)maybe(&cfg), (strato_airship **)maybe(&out),
                                        (strato_config_error *)maybe(&err)),
-                   S_OK | S_NULL | BIT(STRATO_STATUS_VERSION_MISMATCH) | BIT(STRATO_STATUS_INVALID_CONFIG) |
-                       BIT(STRATO_STATUS_BAD_STORAGE),
-                   "strato_airship_init");
+                   S_MAKE | BIT(STRATO_STATUS_BAD_STORAGE), "strato_airship_init");
     } else {
         s = expect(strato_airship_new((const strato_airship_config *)maybe(&cfg), (strato_airship **)maybe(&out),
                                       (strato_config_error *)maybe(&err)),
-                   S_OK | S_NULL | BIT(STRATO_STATUS_VERSION_MISMATCH) | BIT(STRATO_STATUS_INVALID_CONFIG),
-                   "strato_airship_new");
+                   S_MAKE, "strato_airship_new");
     }
-    if (s == STRATO_STATUS_OK) {
-        ships[slot] = out;
-    } else {
-        check(out == sentinel, "airship constructor", "*out written on failure");
-    }
-    if (s != STRATO_STATUS_INVALID_CONFIG) check(memcmp(&err, &err_before, sizeof err) == 0, "airship constructor", "error written");
+    keep(s, out, sentinel, (void **)ships, slot, "airship constructor");
+    check_config_error(s, &err, &err_before, "airship constructor");
 }
 
 static void call_metrics_make(void) {
@@ -384,11 +387,7 @@ static void call_metrics_make(void) {
         s = expect(strato_metrics_new(dt, (strato_metrics_accumulator **)maybe(&out)),
                    S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP), "strato_metrics_new");
     }
-    if (s == STRATO_STATUS_OK) {
-        accs[slot] = out;
-    } else {
-        check(out == sentinel, "metrics constructor", "*out written on failure");
-    }
+    keep(s, out, sentinel, (void **)accs, slot, "metrics constructor");
 }
 
 /* The controller's observable state, to compare around a refused call. */
@@ -502,12 +501,12 @@ static void call_controller(void) {
     case 14:
         len = chance(10) ? 0 : below(600);
         if (which == 13) {
-            s = expect(strato_controller_sampling_advice(c, chance(50) ? dt : any_double(), (char *)maybe(b.bytes), len),
-                       S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP), "strato_controller_sampling_advice");
+            expect_text(strato_controller_sampling_advice(c, chance(50) ? dt : any_double(), (char *)maybe(b.bytes), len),
+                        S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP), "strato_controller_sampling_advice", &b, len);
         } else {
-            s = expect(strato_controller_last_error(c, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_controller_last_error");
+            expect_text(strato_controller_last_error(c, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_controller_last_error",
+                        &b, len);
         }
-        check_text(s, &b, len, "controller text");
         return;
     default:
         RELEASE(strato_controller_free, c, ctrls, slot);
@@ -564,8 +563,7 @@ static void call_airship(void) {
     }
     case 6:
         len = chance(10) ? 0 : below(600);
-        s = expect(strato_airship_last_error(a, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_airship_last_error");
-        check_text(s, &b, len, "strato_airship_last_error");
+        expect_text(strato_airship_last_error(a, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_airship_last_error", &b, len);
         return;
     default:
         RELEASE(strato_airship_free, a, ships, slot);
