@@ -287,157 +287,132 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     guarded!(c, M, Function::Reset, |i| i.reset())
 }
 
-/// fmi2GetReal.
-///
-/// # Safety
-/// FMI 2.0 contract.
-pub unsafe fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    let f = Function::GetReal;
-    guarded!(c, M, f, |i| {
-        require!(i, f, n, vr, value);
-        let vrs = unsafe { slice(vr, n) };
-        i.get(f, Kind::Real, vrs, |k, v| {
-            if let Value::Real(x) = v {
-                unsafe { *value.add(k) = x };
-            }
-        })
-    })
+/// An FMI 2 scalar type: its C type, its kind in the variable table, its get/set functions.
+pub trait Scalar {
+    /// The C type of the values array.
+    type C: Copy;
+    /// The table kind.
+    const KIND: Kind;
+    /// fmi2Get<type>.
+    const GET: Function;
+    /// fmi2Set<type>.
+    const SET: Function;
+    /// The C value of a table value of this kind.
+    fn to_c(v: Value) -> Option<Self::C>;
+    /// The table value of a C value.
+    fn from_c(x: Self::C) -> Value;
 }
 
-/// fmi2GetInteger.
-///
-/// # Safety
-/// FMI 2.0 contract.
-pub unsafe fn get_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    let f = Function::GetInteger;
-    guarded!(c, M, f, |i| {
-        require!(i, f, n, vr, value);
-        let vrs = unsafe { slice(vr, n) };
-        i.get(f, Kind::Integer, vrs, |k, v| {
-            if let Value::Integer(x) = v {
-                unsafe { *value.add(k) = x };
-            }
-        })
-    })
-}
+/// fmi2Real.
+pub enum Real {}
+/// fmi2Integer.
+pub enum Integer {}
+/// fmi2Boolean.
+pub enum Boolean {}
 
-/// fmi2GetBoolean.
-///
-/// # Safety
-/// FMI 2.0 contract.
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    let f = Function::GetBoolean;
-    guarded!(c, M, f, |i| {
-        require!(i, f, n, vr, value);
-        let vrs = unsafe { slice(vr, n) };
-        i.get(f, Kind::Boolean, vrs, |k, v| {
-            if let Value::Boolean(x) = v {
-                unsafe { *value.add(k) = x as fmi2Boolean };
-            }
-        })
-    })
-}
-
-/// fmi2GetString: these models have no String variables.
-///
-/// # Safety
-/// FMI 2.0 contract.
-pub unsafe fn get_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    let f = Function::GetString;
-    guarded!(c, M, f, |i| {
-        require!(i, f, n, vr, value);
-        match unsafe { slice(vr, n) }.first() {
-            None => OK,
-            Some(v) => i.refuse(f, &format!("unknown value reference {v}: {} has no String variables", M::IDENTIFIER)),
+impl Scalar for Real {
+    type C = fmi2Real;
+    const KIND: Kind = Kind::Real;
+    const GET: Function = Function::GetReal;
+    const SET: Function = Function::SetReal;
+    fn to_c(v: Value) -> Option<fmi2Real> {
+        if let Value::Real(x) = v {
+            Some(x)
+        } else {
+            None
         }
-    })
+    }
+    fn from_c(x: fmi2Real) -> Value {
+        Value::Real(x)
+    }
 }
 
-/// fmi2SetReal.
+impl Scalar for Integer {
+    type C = fmi2Integer;
+    const KIND: Kind = Kind::Integer;
+    const GET: Function = Function::GetInteger;
+    const SET: Function = Function::SetInteger;
+    fn to_c(v: Value) -> Option<fmi2Integer> {
+        if let Value::Integer(x) = v {
+            Some(x)
+        } else {
+            None
+        }
+    }
+    fn from_c(x: fmi2Integer) -> Value {
+        Value::Integer(x)
+    }
+}
+
+impl Scalar for Boolean {
+    type C = fmi2Boolean;
+    const KIND: Kind = Kind::Boolean;
+    const GET: Function = Function::GetBoolean;
+    const SET: Function = Function::SetBoolean;
+    fn to_c(v: Value) -> Option<fmi2Boolean> {
+        if let Value::Boolean(x) = v {
+            Some(x as fmi2Boolean)
+        } else {
+            None
+        }
+    }
+    fn from_c(x: fmi2Boolean) -> Value {
+        Value::Boolean(x != 0)
+    }
+}
+
+/// fmi2GetReal, fmi2GetInteger, fmi2GetBoolean.
 ///
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn set_real<M: Model>(
+pub unsafe fn get<M: Model, S: Scalar>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
-    value: *const fmi2Real,
+    value: *mut S::C,
 ) -> fmi2Status {
-    let f = Function::SetReal;
+    let f = S::GET;
+    guarded!(c, M, f, |i| {
+        require!(i, f, n, vr, value);
+        let vrs = unsafe { slice(vr, n) };
+        i.get(f, S::KIND, vrs, |k, v| {
+            if let Some(x) = S::to_c(v) {
+                unsafe { *value.add(k) = x };
+            }
+        })
+    })
+}
+
+/// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean.
+///
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn set<M: Model, S: Scalar>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const S::C,
+) -> fmi2Status {
+    let f = S::SET;
     guarded!(c, M, f, |i| {
         require!(i, f, n, vr, value);
         let (vrs, vals) = unsafe { (slice(vr, n), slice(value, n)) };
-        i.set(f, Kind::Real, vrs, |k| Value::Real(vals[k]))
+        i.set(f, S::KIND, vrs, |k| S::from_c(vals[k]))
     })
 }
 
-/// fmi2SetInteger.
+/// fmi2GetString and fmi2SetString (`f`): these models have no String variables, so any value
+/// reference is unknown.
 ///
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn set_integer<M: Model>(
+pub unsafe fn strings<M: Model, T>(
     c: fmi2Component,
+    f: Function,
     vr: *const fmi2ValueReference,
     n: usize,
-    value: *const fmi2Integer,
+    value: *const T,
 ) -> fmi2Status {
-    let f = Function::SetInteger;
-    guarded!(c, M, f, |i| {
-        require!(i, f, n, vr, value);
-        let (vrs, vals) = unsafe { (slice(vr, n), slice(value, n)) };
-        i.set(f, Kind::Integer, vrs, |k| Value::Integer(vals[k]))
-    })
-}
-
-/// fmi2SetBoolean.
-///
-/// # Safety
-/// FMI 2.0 contract.
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    let f = Function::SetBoolean;
-    guarded!(c, M, f, |i| {
-        require!(i, f, n, vr, value);
-        let (vrs, vals) = unsafe { (slice(vr, n), slice(value, n)) };
-        i.set(f, Kind::Boolean, vrs, |k| Value::Boolean(vals[k] != 0))
-    })
-}
-
-/// fmi2SetString: these models have no String variables.
-///
-/// # Safety
-/// FMI 2.0 contract.
-pub unsafe fn set_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    let f = Function::SetString;
     guarded!(c, M, f, |i| {
         require!(i, f, n, vr, value);
         match unsafe { slice(vr, n) }.first() {

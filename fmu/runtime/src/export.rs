@@ -77,7 +77,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *mut fmi2Real,
         ) -> fmi2Status {
-            unsafe { __api::get_real::<$model>(c, vr, n, v) }
+            unsafe { __api::get::<$model, __api::Real>(c, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2GetInteger(
@@ -86,7 +86,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *mut fmi2Integer,
         ) -> fmi2Status {
-            unsafe { __api::get_integer::<$model>(c, vr, n, v) }
+            unsafe { __api::get::<$model, __api::Integer>(c, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2GetBoolean(
@@ -95,7 +95,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *mut fmi2Boolean,
         ) -> fmi2Status {
-            unsafe { __api::get_boolean::<$model>(c, vr, n, v) }
+            unsafe { __api::get::<$model, __api::Boolean>(c, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2GetString(
@@ -104,7 +104,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *mut fmi2String,
         ) -> fmi2Status {
-            unsafe { __api::get_string::<$model>(c, vr, n, v) }
+            unsafe { __api::strings::<$model, fmi2String>(c, $crate::machine::Function::GetString, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2SetReal(
@@ -113,7 +113,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *const fmi2Real,
         ) -> fmi2Status {
-            unsafe { __api::set_real::<$model>(c, vr, n, v) }
+            unsafe { __api::set::<$model, __api::Real>(c, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2SetInteger(
@@ -122,7 +122,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *const fmi2Integer,
         ) -> fmi2Status {
-            unsafe { __api::set_integer::<$model>(c, vr, n, v) }
+            unsafe { __api::set::<$model, __api::Integer>(c, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2SetBoolean(
@@ -131,7 +131,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *const fmi2Boolean,
         ) -> fmi2Status {
-            unsafe { __api::set_boolean::<$model>(c, vr, n, v) }
+            unsafe { __api::set::<$model, __api::Boolean>(c, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2SetString(
@@ -140,7 +140,7 @@ macro_rules! export_fmi2 {
             n: usize,
             v: *const fmi2String,
         ) -> fmi2Status {
-            unsafe { __api::set_string::<$model>(c, vr, n, v) }
+            unsafe { __api::strings::<$model, fmi2String>(c, $crate::machine::Function::SetString, vr, n, v) }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {

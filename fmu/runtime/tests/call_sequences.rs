@@ -346,7 +346,7 @@ impl<M: Model> Run<M> {
                 // Pointers this library never gave out: refused without being read.
                 let fake = [0x10usize, 0xdead_beef_0000, usize::MAX & !7][which as usize] as fmi2Component;
                 let mut v = [0.0];
-                assert_eq!(unsafe { api::get_real::<M>(fake, [0].as_ptr(), 1, v.as_mut_ptr()) }, ERROR);
+                assert_eq!(unsafe { api::get::<M, api::Real>(fake, [0].as_ptr(), 1, v.as_mut_ptr()) }, ERROR);
                 assert_eq!(unsafe { api::do_step::<M>(fake, 0.0, 0.01, 1) }, ERROR);
                 assert_eq!(unsafe { api::set_fmu_state::<M>(fake, fake) }, ERROR);
                 unsafe { api::free_instance::<M>(fake) };
@@ -448,10 +448,14 @@ impl<M: Model> Run<M> {
                 let mut strs = vec![std::ptr::null::<c_char>(); vrs.len()];
                 let s = unsafe {
                     match f {
-                        Function::GetReal => api::get_real::<M>(c, vrs.as_ptr(), vrs.len(), reals.as_mut_ptr()),
-                        Function::GetInteger => api::get_integer::<M>(c, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()),
-                        Function::GetBoolean => api::get_boolean::<M>(c, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()),
-                        _ => api::get_string::<M>(c, vrs.as_ptr(), vrs.len(), strs.as_mut_ptr()),
+                        Function::GetReal => api::get::<M, api::Real>(c, vrs.as_ptr(), vrs.len(), reals.as_mut_ptr()),
+                        Function::GetInteger => {
+                            api::get::<M, api::Integer>(c, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr())
+                        }
+                        Function::GetBoolean => {
+                            api::get::<M, api::Boolean>(c, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr())
+                        }
+                        _ => api::strings::<M, _>(c, Function::GetString, vrs.as_ptr(), vrs.len(), strs.as_mut_ptr()),
                     }
                 };
                 let want: &[fmi2Status] = match (kind, known || vrs.is_empty()) {
@@ -484,7 +488,7 @@ impl<M: Model> Run<M> {
             Op::SetString(_, count) => {
                 let vrs = vec![0u32; *count];
                 let vals = vec![c"text".as_ptr(); *count];
-                let s = unsafe { api::set_string::<M>(c, vrs.as_ptr(), *count, vals.as_ptr()) };
+                let s = unsafe { api::strings::<M, _>(c, Function::SetString, vrs.as_ptr(), *count, vals.as_ptr()) };
                 self.check(
                     k,
                     Function::SetString,
@@ -683,15 +687,15 @@ impl<M: Model> Run<M> {
             match kind {
                 Kind::Real => {
                     let vals: Vec<f64> = pairs.iter().map(|p| p.1.unwrap()).collect();
-                    api::set_real::<M>(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+                    api::set::<M, api::Real>(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
                 }
                 Kind::Integer => {
                     let vals: Vec<i32> = pairs.iter().map(|p| p.1.unwrap() as i32).collect();
-                    api::set_integer::<M>(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+                    api::set::<M, api::Integer>(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
                 }
                 Kind::Boolean => {
                     let vals: Vec<i32> = pairs.iter().map(|p| p.1.unwrap() as i32).collect();
-                    api::set_boolean::<M>(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+                    api::set::<M, api::Boolean>(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
                 }
             }
         };
@@ -718,7 +722,7 @@ impl<M: Model> Run<M> {
             assert_eq!(api::exit_initialization_mode::<M>(c), OK);
             for k in 0..3 {
                 let mut v = vec![0.0; outputs.len()];
-                assert_eq!(api::get_real::<M>(c, outputs.as_ptr(), outputs.len(), v.as_mut_ptr()), OK);
+                assert_eq!(api::get::<M, api::Real>(c, outputs.as_ptr(), outputs.len(), v.as_mut_ptr()), OK);
                 bits.extend(v.iter().map(|x| x.to_bits()));
                 assert_eq!(api::do_step::<M>(c, k as f64 * 0.01, 0.01, 1), OK);
             }
