@@ -75,58 +75,20 @@ impl Model for AirshipModel {
     const STEP_SIZE: f64 = 0.01;
     const STOP_TIME: f64 = 200.0;
 
-    // Channel i indexes the names, the units and the role alike.
-    #[allow(clippy::needless_range_loop)]
     fn table() -> Table<Role> {
         let init = InitialState::default().state();
         let mut t = Table::new();
-        let channels = |name, causality, units, description, role| Channels {
-            name,
-            causality,
-            variability: V::Continuous,
-            units,
-            start: [0.0; 6],
-            description,
-            role,
-        };
-        for group in [
-            channels(
-                |i| format!("u.{}", INPUTS[i]),
-                C::Input,
-                Unit::INPUT,
-                |i| format!("applied input {} (body frame; not saturated here)", INPUTS[i]),
-                Role::U,
-            ),
-            channels(
-                |i| format!("d.{}", AXES[i]),
-                C::Input,
-                Unit::ACCELERATION,
-                |i| format!("extra lumped disturbance on d2{}/dt2, added to D(t)", AXES[i]),
-                Role::D,
-            ),
-            channels(
-                |i| AXES[i].to_string(),
-                C::Output,
-                Unit::X1,
-                |i| format!("{} (x1: earth-frame position and attitude)", AXES[i]),
-                Role::X1,
-            ),
-            channels(
-                |i| BODY[i].to_string(),
-                C::Output,
-                Unit::X2,
-                |i| format!("body velocity {} (nu)", BODY[i]),
-                Role::Nu,
-            ),
-            channels(
-                |i| format!("d{}", AXES[i]),
-                C::Output,
-                Unit::X2,
-                |i| format!("d{}/dt (x2 = R nu)", AXES[i]),
-                Role::X2,
-            ),
-        ] {
-            t.push_channels(group);
+        let group = |c, units, name, description, role| Channels::new(c, V::Continuous, units, name, description, role);
+        #[rustfmt::skip] // one line per six-channel group
+        let groups = [
+            group(C::Input, Unit::INPUT, |i| format!("u.{}", INPUTS[i]), |i| format!("applied input {} (body frame; not saturated here)", INPUTS[i]), Role::U),
+            group(C::Input, Unit::ACCELERATION, |i| format!("d.{}", AXES[i]), |i| format!("extra lumped disturbance on d2{}/dt2, added to D(t)", AXES[i]), Role::D),
+            group(C::Output, Unit::X1, |i| AXES[i].to_string(), |i| format!("{} (x1: earth-frame position and attitude)", AXES[i]), Role::X1),
+            group(C::Output, Unit::X2, |i| BODY[i].to_string(), |i| format!("body velocity {} (nu)", BODY[i]), Role::Nu),
+            group(C::Output, Unit::X2, |i| format!("d{}", AXES[i]), |i| format!("d{}/dt (x2 = R nu)", AXES[i]), Role::X2),
+        ];
+        for g in groups {
+            t.push_channels(g);
         }
         for i in 0..12 {
             let (value, unit) = if i < 6 { (init.x1[i], Unit::X1[i]) } else { (init.nu[i - 6], Unit::X2[i - 6]) };

@@ -191,97 +191,24 @@ impl Model for ControllerModel {
     const STEP_SIZE: f64 = 0.01;
     const STOP_TIME: f64 = 80.0;
 
-    // Channel i indexes the names, the units and the role alike.
-    #[allow(clippy::needless_range_loop)]
     fn table() -> Table<Role> {
         let d = ControllerConfig::default();
         let mut t = Table::new();
-        let inputs = |name, units, start, description, role| Channels {
-            name,
-            causality: C::Input,
-            variability: V::Continuous,
-            units,
-            start,
-            description,
-            role,
-        };
-        let outputs = |name, units, description, role| Channels {
-            name,
-            causality: C::Output,
-            variability: V::Discrete,
-            units,
-            start: [0.0; 6],
-            description,
-            role,
-        };
-        for group in [
-            inputs(
-                |i| format!("y.{}", AXES[i]),
-                Unit::X1,
-                y0().into(),
-                |i| format!("measured {} (x1)", AXES[i]),
-                Role::Y,
-            ),
-            inputs(
-                |i| format!("ref.{}", AXES[i]),
-                Unit::X1,
-                [0.0; 6],
-                |i| format!("reference {} (x1_d); read only when reference_source = 2", AXES[i]),
-                Role::RefPos,
-            ),
-            inputs(
-                |i| format!("ref.d{}", AXES[i]),
-                Unit::X2,
-                [0.0; 6],
-                |i| format!("reference rate d{}/dt; read only when reference_source = 2", AXES[i]),
-                Role::RefVel,
-            ),
-            inputs(
-                |i| format!("ref.dd{}", AXES[i]),
-                Unit::ACCELERATION,
-                [0.0; 6],
-                |i| format!("reference acceleration d2{}/dt2; read only when reference_source = 2", AXES[i]),
-                Role::RefAcc,
-            ),
-            outputs(
-                |i| format!("u.{}", INPUTS[i]),
-                Unit::INPUT,
-                |i| format!("saturated command {} (body frame), held over the step", INPUTS[i]),
-                Role::U,
-            ),
-            outputs(
-                |i| format!("est.d{}", AXES[i]),
-                Unit::X2,
-                |i| {
-                    format!(
-                        "observer estimate x2_hat of d{}/dt between samples (a priori: predicted to the FMU time)",
-                        AXES[i]
-                    )
-                },
-                Role::EstVel,
-            ),
-            outputs(
-                |i| format!("est.{}", ["Dx", "Dy", "Dz", "Dphi", "Dtheta", "Dpsi"][i]),
-                Unit::ACCELERATION,
-                |i| {
-                    format!(
-                        "observer estimate D_hat of the lumped disturbance, {} channel, between samples (a priori)",
-                        AXES[i]
-                    )
-                },
-                Role::EstDist,
-            ),
-            outputs(
-                |i| format!("err.{}", AXES[i]),
-                Unit::X1,
-                |i| {
-                    let wrapped = if i == 5 { " (wrapped to [-pi, pi))" } else { "" };
-                    format!("tracking error e1 = y - x1_d, {}{wrapped}", AXES[i])
-                },
-                Role::Err,
-            ),
-        ] {
-            t.push_channels(group);
+        let (input, output) = ((C::Input, V::Continuous), (C::Output, V::Discrete));
+        let group = |(c, v), units, name, description, role| Channels::new(c, v, units, name, description, role);
+        #[rustfmt::skip] // one line per six-channel group
+        let groups = [
+            group(input, Unit::X1, |i| format!("y.{}", AXES[i]), |i| format!("measured {} (x1)", AXES[i]), Role::Y).starting_at(y0().into()),
+            group(input, Unit::X1, |i| format!("ref.{}", AXES[i]), |i| format!("reference {} (x1_d); read only when reference_source = 2", AXES[i]), Role::RefPos),
+            group(input, Unit::X2, |i| format!("ref.d{}", AXES[i]), |i| format!("reference rate d{}/dt; read only when reference_source = 2", AXES[i]), Role::RefVel),
+            group(input, Unit::ACCELERATION, |i| format!("ref.dd{}", AXES[i]), |i| format!("reference acceleration d2{}/dt2; read only when reference_source = 2", AXES[i]), Role::RefAcc),
+            group(output, Unit::INPUT, |i| format!("u.{}", INPUTS[i]), |i| format!("saturated command {} (body frame), held over the step", INPUTS[i]), Role::U),
+            group(output, Unit::X2, |i| format!("est.d{}", AXES[i]), |i| format!("observer estimate x2_hat of d{}/dt between samples (a priori: predicted to the FMU time)", AXES[i]), Role::EstVel),
+            group(output, Unit::ACCELERATION, |i| format!("est.{}", ["Dx", "Dy", "Dz", "Dphi", "Dtheta", "Dpsi"][i]), |i| format!("observer estimate D_hat of the lumped disturbance, {} channel, between samples (a priori)", AXES[i]), Role::EstDist),
+            group(output, Unit::X1, |i| format!("err.{}", AXES[i]), |i| format!("tracking error e1 = y - x1_d, {}{}", AXES[i], if i == 5 { " (wrapped to [-pi, pi))" } else { "" }), Role::Err),
+        ];
+        for g in groups {
+            t.push_channels(g);
         }
         // Every setting of core's parameter table, in its order: name, unit, description,
         // allowed range, variability and default come from there.

@@ -371,6 +371,25 @@ pub struct Table<R> {
     by_kind: [Vec<usize>; 3],
 }
 
+impl<R> Channels<R> {
+    /// A group with start 0 on every channel.
+    pub fn new(
+        causality: Causality,
+        variability: Variability,
+        units: [Unit; 6],
+        name: fn(usize) -> String,
+        description: fn(usize) -> String,
+        role: fn(usize) -> R,
+    ) -> Self {
+        Self { name, causality, variability, units, start: [0.0; 6], description, role }
+    }
+
+    /// The same group starting at `start`.
+    pub fn starting_at(self, start: [f64; 6]) -> Self {
+        Self { start, ..self }
+    }
+}
+
 impl<R: Copy> Table<R> {
     /// An empty table.
     pub fn new() -> Self {
