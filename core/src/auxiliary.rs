@@ -2,7 +2,6 @@
 //! lambda1_dot = -c1 lambda1 + lambda2, lambda2_dot = -c2 lambda2 + B(y) du, du = sat(u) - u.
 //! It turns the part of the command the actuators could not deliver into a shift of the error
 //! coordinates phi1 = e1 - lambda1, phi2 = e2_hat - alpha - lambda2.
-use crate::rk4::OdeState;
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
@@ -15,12 +14,7 @@ pub struct AuxState {
     pub lambda2: Vector6,
 }
 
-impl OdeState for AuxState {
-    #[inline]
-    fn add_scaled(&self, k: &Self, h: f64) -> Self {
-        Self { lambda1: self.lambda1 + k.lambda1 * h, lambda2: self.lambda2 + k.lambda2 * h }
-    }
-}
+crate::ode_state!(AuxState { lambda1, lambda2 });
 
 /// The gains c1, c2 of the auxiliary system (also the backstepping gains).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -661,7 +661,7 @@ mod tests {
     use super::*;
 
     fn y0() -> Vector6 {
-        Vector6::new(-40.0, 460.0, -19960.0, 0.0, 0.0, 0.0)
+        crate::InitialState::default().state().x1
     }
 
     #[test]

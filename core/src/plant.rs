@@ -6,7 +6,7 @@ use crate::dynamics::Airship;
 use crate::error::{ConfigError, StepError};
 use crate::kinematics::Kinematics;
 use crate::params::ModelParams;
-use crate::rk4::{rk4, OdeState};
+use crate::rk4::rk4;
 use crate::{all_finite, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -19,12 +19,7 @@ pub struct PlantState {
     pub nu: Vector6,
 }
 
-impl OdeState for PlantState {
-    #[inline]
-    fn add_scaled(&self, k: &Self, h: f64) -> Self {
-        Self { x1: self.x1 + k.x1 * h, nu: self.nu + k.nu * h }
-    }
-}
+crate::ode_state!(PlantState { x1, nu });
 
 /// Bounds of a physical airship state: |v| [m/s] and |w| [rad/s] (docs/control.md, "Divergence
 /// guard").

@@ -7,6 +7,19 @@ pub trait OdeState: Copy {
     fn add_scaled(&self, k: &Self, h: f64) -> Self;
 }
 
+/// `OdeState` for a struct of vectors: every field advances as self + h k.
+#[macro_export]
+macro_rules! ode_state {
+    ($t:ty { $($field:ident),+ }) => {
+        impl $crate::rk4::OdeState for $t {
+            #[inline]
+            fn add_scaled(&self, k: &Self, h: f64) -> Self {
+                Self { $($field: self.$field + k.$field * h),+ }
+            }
+        }
+    };
+}
+
 impl OdeState for crate::Vector6 {
     #[inline]
     fn add_scaled(&self, k: &Self, h: f64) -> Self {
