@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # FMU tests: package both FMUs (linux64 and win64) and the SSP, fuzz the FMI call sequences, then
-# check the FMUs through fmpy and fmpy.ssp, fmu-manipulation-toolbox, a C importer (natively, as
+# check the FMUs through fmpy and fmpy.ssp, fmu-manipulation-toolbox, fmipp, a C importer (natively, as
 # win64 under wine, under valgrind) and rust-fmi, and measure the FMI layer's cost. Run from
 # anywhere; installs what it needs (idempotent).
 set -euo pipefail
@@ -34,7 +34,10 @@ export CARGO_TARGET_DIR="$root/target/fmu-import"
 cargo build --release --manifest-path tests/fmu/import/Cargo.toml
 export STRATO_FMU_HARNESS="$CARGO_TARGET_DIR/release/strato-fmu-import"
 
-echo "[fmu] pytest (fmpy)"
+echo "[fmu] fmipp (FMI++), built from its PyPI sdist without SUNDIALS"
+bash tests/fmu/fmipp/install.sh
+
+echo "[fmu] pytest (fmpy, fmpy.ssp, fmu-manipulation-toolbox, fmipp)"
 .venv/bin/python -m pytest -q tests/fmu
 
 echo "[fmu] rust-fmi importer: the packaged controller against strato-core, both observers, varying H"
