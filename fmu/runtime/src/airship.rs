@@ -36,33 +36,49 @@ pub enum Role {
     MaxStep,
 }
 
-/// The airship FMU's model.
+/// The airship FMU's model: its values and, once initialised, the plant built from them.
 #[derive(Debug, Clone)]
 pub struct AirshipModel {
-    params: ModelParams,
-    initial: [f64; 12],
-    paper_disturbance: bool,
-    max_step: f64,
-    u: Vector6,
-    d: Vector6,
+    v: AirshipValues,
     plant: Option<Plant>,
-    state: PlantState,
+}
+
+/// Every value of the airship FMU: what is set and the plant state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirshipValues {
+    /// The model parameters.
+    pub params: ModelParams,
+    /// x0 .. psi0, u0 .. r0.
+    pub initial: [f64; 12],
+    /// Add the paper's D(t).
+    pub paper_disturbance: bool,
+    /// Longest RK4 substep.
+    pub max_step: f64,
+    /// Applied input.
+    pub u: Vector6,
+    /// Extra disturbance input.
+    pub d: Vector6,
+    /// The plant state.
+    pub state: PlantState,
 }
 
 impl AirshipModel {
     fn initial_state(&self) -> PlantState {
-        PlantState { x1: Vector6::from_row_slice(&self.initial[..6]), nu: Vector6::from_row_slice(&self.initial[6..]) }
+        PlantState {
+            x1: Vector6::from_row_slice(&self.v.initial[..6]),
+            nu: Vector6::from_row_slice(&self.v.initial[6..]),
+        }
     }
 
     fn build(&self) -> Result<Plant, ConfigError> {
-        if !(self.max_step > 0.0 && self.max_step.is_finite()) {
-            return Err(ConfigError::new("max_step", self.max_step, "max_step > 0"));
+        if !(self.v.max_step > 0.0 && self.v.max_step.is_finite()) {
+            return Err(ConfigError::new("max_step", self.v.max_step, "max_step > 0"));
         }
         if self.initial_state().x2().is_err() {
-            return Err(ConfigError::new("theta0", self.initial[4], "|theta0| away from +-90 deg (R2 singular)"));
+            return Err(ConfigError::new("theta0", self.v.initial[4], "|theta0| away from +-90 deg (R2 singular)"));
         }
-        let dist = if self.paper_disturbance { Disturbance::default() } else { Disturbance::None };
-        Plant::new(self.params, dist)
+        let dist = if self.v.paper_disturbance { Disturbance::default() } else { Disturbance::None };
+        Plant::new(self.v.params, dist)
     }
 }
 
@@ -126,44 +142,44 @@ impl Model for AirshipModel {
         let mut initial = [0.0; 12];
         initial[..6].copy_from_slice(init.x1.as_slice());
         initial[6..].copy_from_slice(init.nu.as_slice());
-        Self {
+        let v = AirshipValues {
             params: ModelParams::strato80(),
             initial,
             paper_disturbance: true,
             max_step: 1e-3,
             u: Vector6::zeros(),
             d: Vector6::zeros(),
-            plant: None,
             state: init,
-        }
+        };
+        Self { v, plant: None }
     }
 
     fn get(&mut self, role: Role, _time: f64) -> Result<Value, ModelError> {
         Ok(Value::Real(match role {
-            Role::U(i) => self.u[i],
-            Role::D(i) => self.d[i],
-            Role::X1(i) => self.state.x1[i],
-            Role::Nu(i) => self.state.nu[i],
-            Role::X2(i) => self.state.x2()?[i],
-            Role::Initial(i) => self.initial[i],
-            Role::PaperDisturbance => return Ok(Value::Boolean(self.paper_disturbance)),
-            Role::Param(i) => (MODEL[i].get)(&self.params, 0),
-            Role::MaxStep => self.max_step,
+            Role::U(i) => self.v.u[i],
+            Role::D(i) => self.v.d[i],
+            Role::X1(i) => self.v.state.x1[i],
+            Role::Nu(i) => self.v.state.nu[i],
+            Role::X2(i) => self.v.state.x2()?[i],
+            Role::Initial(i) => self.v.initial[i],
+            Role::PaperDisturbance => return Ok(Value::Boolean(self.v.paper_disturbance)),
+            Role::Param(i) => (MODEL[i].get)(&self.v.params, 0),
+            Role::MaxStep => self.v.max_step,
         }))
     }
 
     fn set(&mut self, role: Role, value: Value) {
         match (role, value) {
-            (Role::U(i), Value::Real(v)) => self.u[i] = v,
-            (Role::D(i), Value::Real(v)) => self.d[i] = v,
+            (Role::U(i), Value::Real(v)) => self.v.u[i] = v,
+            (Role::D(i), Value::Real(v)) => self.v.d[i] = v,
             (Role::Initial(i), Value::Real(v)) => {
-                self.initial[i] = v;
+                self.v.initial[i] = v;
                 // Before the run the outputs show the initial state.
-                self.state = self.initial_state();
+                self.v.state = self.initial_state();
             }
-            (Role::PaperDisturbance, Value::Boolean(b)) => self.paper_disturbance = b,
-            (Role::Param(i), Value::Real(v)) => (MODEL[i].set)(&mut self.params, 0, v),
-            (Role::MaxStep, Value::Real(v)) => self.max_step = v,
+            (Role::PaperDisturbance, Value::Boolean(b)) => self.v.paper_disturbance = b,
+            (Role::Param(i), Value::Real(v)) => (MODEL[i].set)(&mut self.v.params, 0, v),
+            (Role::MaxStep, Value::Real(v)) => self.v.max_step = v,
             _ => {}
         }
     }
@@ -174,7 +190,7 @@ impl Model for AirshipModel {
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), ModelError> {
         self.plant = Some(self.build()?);
-        self.state = self.initial_state();
+        self.v.state = self.initial_state();
         Ok(())
     }
 
@@ -185,43 +201,25 @@ impl Model for AirshipModel {
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<Option<String>, ModelError> {
         let plant = self.plant.as_mut().expect("the glue steps only after initialisation");
-        plant.extra = self.d;
-        let next = plant.advance(t, &self.state, &self.u, h, self.max_step)?;
+        plant.extra = self.v.d;
+        let next = plant.advance(t, &self.v.state, &self.v.u, h, self.v.max_step)?;
         // The bound the native simulation applies, so both refuse the same step.
         next.check_bounds()?;
-        self.state = next;
+        self.v.state = next;
         Ok(None)
     }
 
     type Saved = SavedAirship;
 
     fn save(&self) -> SavedAirship {
-        SavedAirship {
-            params: self.params,
-            initial: self.initial,
-            paper_disturbance: self.paper_disturbance,
-            max_step: self.max_step,
-            u: self.u,
-            d: self.d,
-            built: self.plant.is_some(),
-            state: self.state,
-        }
+        SavedAirship { values: self.v, built: self.plant.is_some() }
     }
 
     fn load(s: SavedAirship) -> Result<Self, String> {
-        if !s.state.is_finite() {
+        if !s.values.state.is_finite() {
             return Err("non-finite airship state".into());
         }
-        let mut m = Self {
-            params: s.params,
-            initial: s.initial,
-            paper_disturbance: s.paper_disturbance,
-            max_step: s.max_step,
-            u: s.u,
-            d: s.d,
-            plant: None,
-            state: s.state,
-        };
+        let mut m = Self { v: s.values, plant: None };
         if s.built {
             m.plant = Some(m.build().map_err(|e| e.to_string())?);
         }
@@ -229,38 +227,26 @@ impl Model for AirshipModel {
     }
 }
 
-/// What an FMU state holds of the airship: every value set, whether the plant was built
-/// (after initialisation), and its state x1, nu.
+/// What an FMU state holds of the airship: every value and whether the plant was built (after
+/// initialisation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SavedAirship {
-    /// The model parameters.
-    pub params: ModelParams,
-    /// x0 .. psi0, u0 .. r0.
-    pub initial: [f64; 12],
-    /// Add the paper's D(t).
-    pub paper_disturbance: bool,
-    /// Longest RK4 substep.
-    pub max_step: f64,
-    /// Applied input.
-    pub u: Vector6,
-    /// Extra disturbance input.
-    pub d: Vector6,
-    /// The plant was built (after initialisation).
+    /// Every value set and the plant state.
+    pub values: AirshipValues,
+    /// The plant was built.
     pub built: bool,
-    /// The plant state.
-    pub state: PlantState,
 }
 
-crate::codec_struct!(SavedAirship {
+crate::codec_struct!(AirshipValues {
     params: ModelParams,
     initial: [f64; 12],
     paper_disturbance: bool,
     max_step: f64,
     u: Vector6,
     d: Vector6,
-    built: bool,
     state: PlantState,
 });
+crate::codec_struct!(SavedAirship { values: AirshipValues, built: bool });
 
 impl crate::model::Feedthrough for AirshipModel {
     /// Every output is state: u and d act only through the step.

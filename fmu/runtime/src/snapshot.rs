@@ -14,7 +14,7 @@ pub const MAGIC: [u8; 16] = *b"STRATO-FMU-STATE";
 /// Format version (bump when the layout changes). 2: the controller's state carries the last
 /// committed interval. 3: typed states through one codec (flags are bytes, optional parts
 /// tagged, parameters in the order of core's parameter table). 4: the controller's hold_output
-/// and its held sample.
+/// and its held sample; the airship's values before its built flag.
 pub const VERSION: u32 = 4;
 
 /// Everything an instance needs to resume: FMI phase, time, the model (variables and state).
