@@ -5,6 +5,7 @@
 // program: the loop must make none (the wrapper adds no allocation to the step).
 // Usage: closed_loop_cpp [duration_s] [bnftsmc|bsmc] [sample_time_s] [discrete|eso]
 #include "strato.hpp"
+#include "trace.h"
 
 #include <cinttypes>
 #include <cmath>
@@ -26,16 +27,6 @@ void print_bits(const char *key, const double *v, int n, bool last) {
         std::printf("\"%016" PRIx64 "\"%s", b, i + 1 < n ? ", " : "]");
     }
     std::printf(last ? "" : ", ");
-}
-
-// FNV-1a over the bit patterns of every y and u, as closed_loop.c computes it.
-std::uint64_t digest(std::uint64_t h, const strato::Vec6 &v) {
-    const auto *b = reinterpret_cast<const unsigned char *>(v.data());
-    for (std::size_t i = 0; i < sizeof(double) * v.size(); i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
 }
 
 int fail(const char *what, strato::Status s) {
@@ -126,7 +117,7 @@ int main(int argc, char **argv) {
 
     strato::Vec6 y{}, u{}, e{};
     double t = 0.0;
-    std::uint64_t trace = 0xcbf29ce484222325ULL;
+    std::uint64_t trace = TRACE_START;
     const long steps = static_cast<long>(std::floor(duration / dt + 0.5));
     const std::size_t before = allocations;
     for (long k = 0; k < steps; k++) {
@@ -138,7 +129,7 @@ int main(int argc, char **argv) {
         (void)ctrl.e1(e);
         (void)metrics.record(t, e, u);
         if (!(s = ship.step(t, u, dt))) return fail(ship.last_error().data(), s);
-        trace = digest(digest(trace, y), u);
+        trace = digest(digest(trace, y.data()), u.data());
         t += dt;
     }
     const std::size_t in_loop = allocations - before;
