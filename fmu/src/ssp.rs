@@ -93,7 +93,9 @@ pub fn system_structure() -> String {
             CONTROLLER,
             "resources/StratoController.fmu",
             AXES.iter().map(|a| format!("y.{a}")).collect::<Vec<_>>(),
-            INPUTS.iter().map(|u| format!("u.{u}")).collect::<Vec<_>>(),
+            // err.* is connected to nothing: it puts the tracking error of each sample into a
+            // runner's results (with the hold, the value read after the step at t_k is e1(t_k)).
+            INPUTS.iter().map(|u| format!("u.{u}")).chain(AXES.iter().map(|a| format!("err.{a}"))).collect::<Vec<_>>(),
             &ctrl_parameters,
         ),
         (

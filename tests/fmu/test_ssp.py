@@ -25,7 +25,8 @@ from fmpy.ssp.simulation import simulate_ssp
 r = simulate_ssp(sys.argv[1], stop_time=200.0, step_size=float(sys.argv[2]))
 h = float(sys.argv[2])
 print(json.dumps({"rows": len(r), "end": float(r["time"][-1]) + h,
-                  "x1": [float(r["airship." + a][-1]) for a in ("x", "y", "z", "phi", "theta", "psi")]}))
+                  "x1": [float(r["airship." + a][-1]) for a in ("x", "y", "z", "phi", "theta", "psi")],
+                  "err": [float(r["controller.err." + a][-1]) for a in ("x", "y", "z")]}))
 """
 
 
@@ -89,6 +90,9 @@ def test_simulate_ssp_runs_200_s_and_tracks(h):
     # first y: the delayed u is the command the observer assumed, and its disturbance estimate
     # absorbs the delay (core measures the same pattern, core/tests/digital.rs).
     assert zeta < 1e-3, zeta
+    # The controller's err.* connectors (wired to nothing) carry each sample's e1 into the
+    # result: the row at t_k holds e1(t_k), the sample the controller held over the last step.
+    assert math.sqrt(sum(x * x for x in got["err"])) < 1e-3, got["err"]
     restarts = [l for l in logged if "restarted the controller" in l]
     assert len(restarts) == 1 and restarts[0].startswith("[OK] ") and "19959.99" in restarts[0], logged[:5]
     assert not any(l.startswith(("[WARNING]", "[DISCARD]", "[ERROR]", "[FATAL]")) for l in logged), logged[:5]
