@@ -1,5 +1,5 @@
 //! The FMI 2.0 C entry points, generic over the model: pointer and array checks, then a call
-//! into [`Instance`]. Every body runs inside [`guarded!`]: a panic becomes fmi2Fatal with a
+//! into [`Instance`]. Every body runs inside `guarded!`: a panic becomes fmi2Fatal with a
 //! logged message and never unwinds into the importer. Out-parameters are written only on
 //! success. [`crate::export_fmi2!`] instantiates these under the standard names.
 //!
@@ -303,63 +303,34 @@ pub trait Scalar {
     fn from_c(x: Self::C) -> Value;
 }
 
-/// fmi2Real.
-pub enum Real {}
-/// fmi2Integer.
-pub enum Integer {}
-/// fmi2Boolean.
-pub enum Boolean {}
-
-impl Scalar for Real {
-    type C = fmi2Real;
-    const KIND: Kind = Kind::Real;
-    const GET: Function = Function::GetReal;
-    const SET: Function = Function::SetReal;
-    fn to_c(v: Value) -> Option<fmi2Real> {
-        if let Value::Real(x) = v {
-            Some(x)
-        } else {
-            None
+/// A `Scalar` type `$name` for the C type `$c`, stored as `Value::$variant`, with the value
+/// conversions `|x| to C` and `|x| from C`.
+macro_rules! scalar {
+    ($name:ident, $c:ty, $variant:ident, $get:ident, $set:ident, |$x:ident| $to:expr, |$y:ident| $from:expr) => {
+        #[doc = concat!("fmi2", stringify!($name), " values.")]
+        pub enum $name {}
+        impl Scalar for $name {
+            type C = $c;
+            const KIND: Kind = Kind::$variant;
+            const GET: Function = Function::$get;
+            const SET: Function = Function::$set;
+            fn to_c(v: Value) -> Option<$c> {
+                if let Value::$variant($x) = v {
+                    Some($to)
+                } else {
+                    None
+                }
+            }
+            fn from_c($y: $c) -> Value {
+                Value::$variant($from)
+            }
         }
-    }
-    fn from_c(x: fmi2Real) -> Value {
-        Value::Real(x)
-    }
+    };
 }
 
-impl Scalar for Integer {
-    type C = fmi2Integer;
-    const KIND: Kind = Kind::Integer;
-    const GET: Function = Function::GetInteger;
-    const SET: Function = Function::SetInteger;
-    fn to_c(v: Value) -> Option<fmi2Integer> {
-        if let Value::Integer(x) = v {
-            Some(x)
-        } else {
-            None
-        }
-    }
-    fn from_c(x: fmi2Integer) -> Value {
-        Value::Integer(x)
-    }
-}
-
-impl Scalar for Boolean {
-    type C = fmi2Boolean;
-    const KIND: Kind = Kind::Boolean;
-    const GET: Function = Function::GetBoolean;
-    const SET: Function = Function::SetBoolean;
-    fn to_c(v: Value) -> Option<fmi2Boolean> {
-        if let Value::Boolean(x) = v {
-            Some(x as fmi2Boolean)
-        } else {
-            None
-        }
-    }
-    fn from_c(x: fmi2Boolean) -> Value {
-        Value::Boolean(x != 0)
-    }
-}
+scalar!(Real, fmi2Real, Real, GetReal, SetReal, |x| x, |x| x);
+scalar!(Integer, fmi2Integer, Integer, GetInteger, SetInteger, |x| x, |x| x);
+scalar!(Boolean, fmi2Boolean, Boolean, GetBoolean, SetBoolean, |b| b as fmi2Boolean, |x| x != 0);
 
 /// fmi2GetReal, fmi2GetInteger, fmi2GetBoolean.
 ///
