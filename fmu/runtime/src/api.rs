@@ -293,9 +293,9 @@ pub trait Scalar {
     type C: Copy;
     /// The table kind.
     const KIND: Kind;
-    /// fmi2Get<type>.
+    /// `fmi2Get<type>`.
     const GET: Function;
-    /// fmi2Set<type>.
+    /// `fmi2Set<type>`.
     const SET: Function;
     /// The C value of a table value of this kind.
     fn to_c(v: Value) -> Option<Self::C>;

@@ -1,4 +1,4 @@
-//! [`export_fmi2!`]: defines the 34 FMI 2.0 co-simulation functions of one model under their
+//! `export_fmi2!`: defines the 34 FMI 2.0 co-simulation functions of one model under their
 //! standard names, each a one-line call into [`crate::api`], and checks at compile time that every
 //! signature equals the standard header's (the `fmi2XxxTYPE` typedefs from `fmi-sys`).
 

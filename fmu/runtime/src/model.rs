@@ -44,9 +44,9 @@ pub trait Model: Clone + Send + Sized + 'static {
     const IDENTIFIER: &'static str;
     /// One-line description for modelDescription.xml.
     const DESCRIPTION: &'static str;
-    /// Preferred communication step [s] (DefaultExperiment).
+    /// Preferred communication step (s) (DefaultExperiment).
     const STEP_SIZE: f64;
-    /// Default stop time [s] (DefaultExperiment).
+    /// Default stop time (s) (DefaultExperiment).
     const STOP_TIME: f64;
 
     /// The variable table; start values equal what [`Model::new`] reports.
