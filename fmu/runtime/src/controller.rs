@@ -92,8 +92,19 @@ pub struct ControllerModel {
     // measurement): what a Jacobi master reads right after the step is then the command the
     // observer's prediction assumed, not one corrected with the previous y at the new time.
     hold_output: bool,
-    held: Option<[Vector6; 2]>,
+    held: Option<HeldSample>,
 }
+
+/// u and e1 of the sample a step held, reported until an input is set (`hold_output`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldSample {
+    /// Saturated command.
+    pub u: Vector6,
+    /// Tracking error.
+    pub e1: Vector6,
+}
+
+crate::codec_struct!(HeldSample { u: Vector6, e1: Vector6 });
 
 /// The unit of a parameter-table unit name.
 fn unit(name: &str) -> Unit {
@@ -172,6 +183,14 @@ impl ControllerModel {
             c.set_reference(ReferenceSource::External(SampledReference { point }))?;
         }
         Ok(c.output(time, &y)?)
+    }
+
+    /// u and e1 as a get reports them: the held sample, else the sample at (`time`, y).
+    fn sample(&mut self, time: f64) -> Result<HeldSample, ModelError> {
+        match self.held {
+            Some(h) => Ok(h),
+            None => self.output(time).map(|o| HeldSample { u: o.u, e1: o.e1 }),
+        }
     }
 
     fn external_reference(&self) -> bool {
@@ -306,14 +325,8 @@ impl Model for ControllerModel {
             Role::RefPos(i) => self.reference.pos[i],
             Role::RefVel(i) => self.reference.vel[i],
             Role::RefAcc(i) => self.reference.acc[i],
-            Role::U(i) => match self.held {
-                Some([u, _]) => u[i],
-                None => self.output(time)?.u[i],
-            },
-            Role::Err(i) => match self.held {
-                Some([_, e1]) => e1[i],
-                None => self.output(time)?.e1[i],
-            },
+            Role::U(i) => self.sample(time)?.u[i],
+            Role::Err(i) => self.sample(time)?.e1[i],
             Role::EstVel(i) => self.ensure_controller()?.x2_hat()[i],
             Role::EstDist(i) => self.ensure_controller()?.d_hat()[i],
             Role::Setting(k, i) => (setting(k).get)(&self.config, i),
@@ -378,7 +391,7 @@ impl Model for ControllerModel {
             }
             _ => None,
         };
-        let sample = [out.u, out.e1];
+        let sample = HeldSample { u: out.u, e1: out.e1 };
         let c = self.controller.as_mut().expect("output built it");
         // Atomic in core: a refused commit (non-finite or diverged state) changes nothing.
         c.commit(h)?;
@@ -454,7 +467,7 @@ pub struct SavedController {
     /// hold_output as set.
     pub hold_output: bool,
     /// u and e1 held from the last sample (hold_output, no input set since).
-    pub held: Option<[Vector6; 2]>,
+    pub held: Option<HeldSample>,
     /// The core controller's state, once built (after initialisation).
     pub controller: Option<SavedTracking>,
 }
@@ -478,7 +491,7 @@ crate::codec_struct!(SavedController {
     reference: ReferencePoint,
     advised: bool,
     hold_output: bool,
-    held: Option<[Vector6; 2]>,
+    held: Option<HeldSample>,
     controller: Option<SavedTracking>,
 });
 
