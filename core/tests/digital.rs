@@ -119,14 +119,12 @@ fn a_jittered_100_hz_loop_tracks() {
     assert!(m.final_position_error() < 1e-3, "{}", m.final_position_error());
 }
 
-#[test]
-fn a_master_that_feeds_zeros_before_the_first_exchange_recovers() {
-    // A Jacobi co-simulation master (fmpy's SSP runner) starts every connection at 0: the
-    // controller's first y is (0, 0, 0), the next is the airship 20 km away, and every u reaches
-    // the plant one step late. The 20 km jump restarts the controller from the real measurement
-    // (REACQUIRE_DISTANCE), so the loop recovers instead of diverging; and because the late u is
-    // the command of the sample that assumed it (the FMU's hold_output), the observer's
-    // disturbance estimate absorbs the delay, and the loop tracks as closely as an exact one.
+/// 200 s at 100 Hz under a Jacobi co-simulation master (fmpy's SSP runner): every connection
+/// starts at 0, and each exchange passes on the outputs read right after the step, so u reaches
+/// the plant one step late. `hold`: the u read after the step is the command of the sample the
+/// step held (the FMU's hold_output); otherwise the sample at the new time from the previous y.
+/// Returns the final |zeta_e| and the number of restarts.
+fn jacobi_master(hold: bool) -> (f64, u32) {
     let h = 1e-2;
     let plant = Plant::new(ModelParams::strato80(), Disturbance::default()).unwrap();
     let mut ctrl = TrackingController::new(&ControllerConfig::default()).unwrap();
@@ -136,16 +134,30 @@ fn a_master_that_feeds_zeros_before_the_first_exchange_recovers() {
     for _ in 0..20_000 {
         let sample = ctrl.output(t, &conn_y).unwrap();
         restarts += sample.restarted as u32;
-        let u_out = sample.u;
+        let held = sample.u;
         ctrl.commit(h).unwrap();
+        let u_out = if hold { held } else { ctrl.output(t + h, &conn_y).unwrap().u };
         x = plant.advance(t, &x, &conn_u, h, 1e-3).unwrap();
         conn_y = x.x1;
         conn_u = u_out;
         t += h;
     }
-    assert_eq!(restarts, 1, "one restart, at the first real measurement");
     let e = ctrl.tracking_error(t, &x.x1).unwrap();
-    let pos = e.rows(0, 3).norm();
-    eprintln!("final |zeta_e| = {pos}");
-    assert!(pos < 1e-3, "final |zeta_e| = {pos}");
+    (e.rows(0, 3).norm(), restarts)
+}
+
+#[test]
+fn a_master_that_feeds_zeros_before_the_first_exchange_recovers() {
+    // The controller's first y is (0, 0, 0), the next is the airship 20 km away: the jump
+    // restarts the controller from the real measurement (REACQUIRE_DISTANCE), so the loop
+    // recovers instead of diverging. Because the late u is the command of the sample that
+    // assumed it, the observer's disturbance estimate absorbs the delay and the loop tracks as
+    // closely as an exact one; recomputing it from the previous y at the new time corrects the
+    // new prediction with the wrong measurement, a bias the hold avoids.
+    let (held, restarts) = jacobi_master(true);
+    let (recomputed, _) = jacobi_master(false);
+    eprintln!("final |zeta_e|: held u {held:.3e} m, recomputed u {recomputed:.3e} m");
+    assert_eq!(restarts, 1, "one restart, at the first real measurement");
+    assert!(held < 1e-3, "final |zeta_e| = {held}");
+    assert!(recomputed > 10.0 * held, "held {held}, recomputed {recomputed}");
 }

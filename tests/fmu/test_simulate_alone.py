@@ -47,7 +47,7 @@ DEFAULT_RUN = """
 import json, sys
 from fmpy import simulate_fmu, read_model_description
 ex = read_model_description(sys.argv[1]).defaultExperiment
-kw = {"output_interval": float(ex.stepSize)} if sys.argv[2] == "step" else {}
+kw = {"step": {"output_interval": float(ex.stepSize)}, "bare": {}, "200 s": {"stop_time": 200.0}}[sys.argv[2]]
 calls, error = [], None
 try:
     r = simulate_fmu(sys.argv[1], output=["u.Fx", "err.x", "est.dx"], fmi_call_logger=calls.append, **kw)
@@ -90,3 +90,17 @@ def test_controller_alone_with_its_default_experiment_finishes_without_a_warning
     assert len(got["statuses"]) == 1000 and set(got["statuses"]) == {"OK"}, got["statuses"]
     assert got["others"] == ["OK"], got
     assert logged == [], logged
+
+
+def test_controller_alone_over_200_s_would_step_at_0_32_s_and_diverge():
+    # Why the DefaultExperiment stops at 80 s: over the paper's 200 s fmpy doubles the step to
+    # 0.01 * 2^5 = 0.32 s (3 Hz), slower than the 5 Hz at which BNFTSMC diverges
+    # (docs/control.md). Alone with y held, its anti-windup loop runs away and the step is
+    # refused with Discard, said in that call; fmpy then stops on its next (illegal) step.
+    got, logged = simulate_default("200 s")
+    assert "communicationStepSize=0.32" in got["first_step"], got
+    assert got["end"] is None and "fmi2DoStep failed" in got["error"], got
+    assert got["statuses"][:-2] == ["OK"] * (len(got["statuses"]) - 2), got["statuses"]
+    assert got["statuses"][-2:] == ["DISCARD", "ERROR"], got["statuses"][-3:]
+    discard = [l for l in logged if l.startswith("[DISCARD]")]
+    assert len(discard) == 1 and "fmi2DoStep: step from t = 8.96 s refused: diverged" in discard[0], logged

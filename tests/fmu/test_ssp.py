@@ -21,8 +21,13 @@ SSP = FMU_DIR / "StratoLoop.ssp"
 
 RUN = """
 import json, sys
+from types import SimpleNamespace
 from fmpy.ssp.simulation import simulate_ssp
-r = simulate_ssp(sys.argv[1], stop_time=200.0, step_size=float(sys.argv[2]))
+# fmpy.ssp applies parameters only from a parameter set given to it (not the SSD's bindings).
+params = None
+if sys.argv[3] != "default":
+    params = SimpleNamespace(parameters=[SimpleNamespace(name="controller.hold_output", value=float(sys.argv[3]))])
+r = simulate_ssp(sys.argv[1], stop_time=200.0, step_size=float(sys.argv[2]), parameter_set=params)
 h = float(sys.argv[2])
 print(json.dumps({"rows": len(r), "end": float(r["time"][-1]) + h,
                   "x1": [float(r["airship." + a][-1]) for a in ("x", "y", "z", "phi", "theta", "psi")],
@@ -40,10 +45,12 @@ def tracking_error(t, x1):
     return e
 
 
-def run_ssp(h):
-    """simulate_ssp in a child process (fmpy's default logger prints every FMU message)."""
-    out = subprocess.run([sys.executable, "-c", RUN, str(SSP), repr(h)], check=True, capture_output=True, text=True,
-                         cwd=ROOT).stdout
+def run_ssp(h, hold_output="default"):
+    """simulate_ssp in a child process (fmpy's default logger prints every FMU message);
+    hold_output 0.0 or 1.0 is passed to the controller as a parameter set (fmpy.ssp sets a
+    Boolean to value != 0.0), "default" leaves the FMU's default."""
+    out = subprocess.run([sys.executable, "-c", RUN, str(SSP), repr(h), hold_output], check=True,
+                         capture_output=True, text=True, cwd=ROOT).stdout
     lines = out.splitlines()
     import json
     return json.loads(lines[-1]), [l for l in lines[:-1] if l.startswith("[")]
@@ -79,12 +86,16 @@ def test_the_ssd_is_schema_valid_and_wires_the_loop():
     c.free()
 
 
+def final_zeta(got):
+    e = tracking_error(got["end"], got["x1"])
+    return math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
+
+
 @pytest.mark.parametrize("h", [0.01, 0.005])
 def test_simulate_ssp_runs_200_s_and_tracks(h):
     got, logged = run_ssp(h)
     assert got["rows"] in (round(200 / h), round(200 / h) + 1)  # fmpy accumulates t += h
-    e = tracking_error(got["end"], got["x1"])
-    zeta = math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
+    zeta = final_zeta(got)
     print(f"StratoLoop.ssp in fmpy.ssp, H = {h * 1e3:g} ms: final |zeta_e| = {zeta:.3e} m at t = {got['end']:.4f} s")
     # The loop tracks despite the Jacobi master's one-step u delay and a start 20 km from the
     # first y: the delayed u is the command the observer assumed, and its disturbance estimate
@@ -96,3 +107,16 @@ def test_simulate_ssp_runs_200_s_and_tracks(h):
     restarts = [l for l in logged if "restarted the controller" in l]
     assert len(restarts) == 1 and restarts[0].startswith("[OK] ") and "19959.99" in restarts[0], logged[:5]
     assert not any(l.startswith(("[WARNING]", "[DISCARD]", "[ERROR]", "[FATAL]")) for l in logged), logged[:5]
+
+
+@pytest.mark.parametrize("h", [0.01, 0.005])
+def test_without_the_hold_the_jacobi_master_biases_the_loop(h):
+    # Without hold_output the u fmpy.ssp reads after the step is the sample at the new time
+    # computed from the previous y: the new prediction corrected with the wrong measurement.
+    # The hold set explicitly is the default run; set to false it costs an order of magnitude.
+    held = final_zeta(run_ssp(h, "1.0")[0])
+    assert held == final_zeta(run_ssp(h)[0]), "true is the default"
+    recomputed = final_zeta(run_ssp(h, "0.0")[0])
+    print(f"StratoLoop.ssp in fmpy.ssp, H = {h * 1e3:g} ms: final |zeta_e| {held:.3e} m with hold_output, "
+          f"{recomputed:.3e} m without")
+    assert recomputed > 10 * held, (held, recomputed)
