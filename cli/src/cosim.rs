@@ -263,9 +263,7 @@ impl FmuLoop<'_> {
     /// The true tracking error e1 = x1 - x1_d at the plant's current state (psi wrapped), as
     /// the native loop records it.
     fn tracking_error(&mut self, x1: &[f64; 6]) -> Vector6 {
-        let mut e = Vector6::from_row_slice(x1) - self.reference.at(self.t).pos;
-        e[5] = strato_core::wrap_angle(e[5]);
-        e
+        self.reference.at(self.t).error_of(&Vector6::from_row_slice(x1))
     }
 
     fn step(&mut self) -> Result<Vector6, String> {

@@ -465,9 +465,7 @@ impl TrackingController {
     /// The tracking error e1 = y - x1_d(t) (yaw wrapped). Changes nothing.
     pub fn tracking_error(&self, t: f64, y: &Vector6) -> Result<Vector6, StepError> {
         check_inputs(t, y)?;
-        let mut e1 = y - self.reference.at(t).pos;
-        e1[5] = crate::wrap_angle(e1[5]);
-        Ok(e1)
+        Ok(self.reference.at(t).error_of(y))
     }
 
     /// The output at sample (t, y): the correction of the a-priori estimate with y, then the law.
@@ -497,8 +495,7 @@ impl TrackingController {
             _ => self.sampled_observer().correct(&prior, y, base.interval),
         };
         let reference = self.reference.at(t);
-        let mut e1 = y - reference.pos;
-        e1[5] = crate::wrap_angle(e1[5]);
+        let e1 = reference.error_of(y);
         let e2_hat = post.x2 - reference.vel;
         let drift = self.model.drift(&kin, &post.x2);
         let input = LawInput {

@@ -20,6 +20,13 @@ impl ReferencePoint {
     pub fn is_finite(&self) -> bool {
         crate::all_finite(&self.pos) && crate::all_finite(&self.vel) && crate::all_finite(&self.acc)
     }
+
+    /// The tracking error e1 = x1 - x1_d, yaw wrapped to [-pi, pi) (docs/control.md).
+    pub fn error_of(&self, x1: &Vector6) -> Vector6 {
+        let mut e1 = x1 - self.pos;
+        e1[5] = crate::wrap_angle(e1[5]);
+        e1
+    }
 }
 
 /// A desired trajectory.

@@ -199,10 +199,7 @@ impl Simulation {
 
     /// The true tracking error at the current state.
     pub fn tracking_error(&self) -> Vector6 {
-        let r = self.controller.reference().at(self.time());
-        let mut e = self.state.x1 - r.pos;
-        e[5] = crate::wrap_angle(e[5]);
-        e
+        self.controller.reference().at(self.time()).error_of(&self.state.x1)
     }
 
     /// The metrics so far, with the current state as the final one.
@@ -267,8 +264,7 @@ impl Simulation {
     }
 
     fn sample(&self, t: f64, x2: Vector6, out: &ControlOutput) -> Sample {
-        let mut e1 = self.state.x1 - out.reference.pos;
-        e1[5] = crate::wrap_angle(e1[5]);
+        let e1 = out.reference.error_of(&self.state.x1);
         Sample {
             t,
             x1: self.state.x1,
