@@ -15,7 +15,7 @@
 use crate::auxiliary::{AuxState, AuxiliarySystem};
 use crate::bnftsmc::{Bnftsmc, LawInput};
 use crate::bsmc::Bsmc;
-use crate::discrete_observer::{CorrectionGains, DiscreteObserver};
+use crate::discrete_observer::{CorrectionGains, DiscreteObserver, ObserverReport};
 use crate::dynamics::Airship;
 use crate::error::{ConfigError, StepError};
 use crate::kinematics::Kinematics;
@@ -23,7 +23,7 @@ use crate::observer::Observer;
 use crate::params::ModelParams;
 use crate::reference::{Reference, ReferencePoint, ReferenceSource};
 use crate::rk4::OdeState;
-use crate::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
+use crate::sampled_observer::{Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
 use crate::saturation::Saturation;
 use crate::switching::Switching;
 use crate::{all_finite, Vector6};
@@ -54,6 +54,15 @@ pub struct ControllerConfig {
     /// Discrete-observer bandwidth per channel [rad/s]; one number sets all six.
     #[serde(deserialize_with = "one_or_six")]
     pub omega_o: [f64; 6],
+    /// Declared measurement noise std per channel of y [m, rad] (docs/control.md, "Declared
+    /// measurement noise"): 0 = not declared (omega_o sets the gains); > 0: the discrete
+    /// observer's steady-state Kalman gains on that channel.
+    #[serde(deserialize_with = "one_or_six")]
+    pub measurement_noise: [f64; 6],
+    /// How fast the lumped disturbance D may change: the intensity q of its random-walk model
+    /// [m/s^2 per sqrt(s), rad/s^2 per sqrt(s)], used with a declared measurement noise.
+    #[serde(deserialize_with = "one_or_six")]
+    pub disturbance_rate: [f64; 6],
     /// ESO scaling gain l.
     pub l: f64,
     /// ESO gain h (> l).
@@ -107,6 +116,8 @@ impl Default for ControllerConfig {
             law: Law::Bnftsmc,
             observer: ObserverKind::Discrete,
             omega_o: [20.0; 6],
+            measurement_noise: [0.0; 6],
+            disturbance_rate: DEFAULT_DISTURBANCE_RATE,
             l: 10.0,
             h: 50.0,
             a1: 3.0,
@@ -131,6 +142,11 @@ impl Default for ControllerConfig {
         }
     }
 }
+
+/// The default disturbance rate q (docs/control.md, "Declared measurement noise"): 0.04 on
+/// position, measured best across RTK, SBAS and GPS noise; on attitude the same ratio to the
+/// paper's disturbance amplitude (1e-3 rad/s^2 against 0.05 m/s^2): 8e-4.
+pub const DEFAULT_DISTURBANCE_RATE: [f64; 6] = [0.04, 0.04, 0.04, 8e-4, 8e-4, 8e-4];
 
 /// `omega_o = 20` or `omega_o = [20, 20, 20, 20, 20, 20]`.
 fn one_or_six<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 6], D::Error> {
@@ -179,8 +195,8 @@ impl ControllerConfig {
 }
 
 /// The controller's state between samples: the a-priori observer estimate (for the paper's ESO,
-/// simply its integrated state), the auxiliary system, and the interval the last prediction
-/// spanned (the discrete observer's gains at the next correction follow it).
+/// simply its integrated state), the auxiliary system, and per measurement group the time since
+/// its last correction (the discrete observer's gains at that group's next correction follow it).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ControllerState {
     /// Observer estimate of x1.
@@ -193,8 +209,10 @@ pub struct ControllerState {
     pub lambda1: Vector6,
     /// Auxiliary state lambda2.
     pub lambda2: Vector6,
-    /// Length of the last committed interval [s]; 0 before the first.
-    pub interval: f64,
+    /// Per group (position, attitude): the time predicted since that group's last correction
+    /// [s], the interval its next correction's gains follow; 0 before the first. With every
+    /// sample fresh, both are the last committed interval.
+    pub interval: [f64; 2],
 }
 
 impl OdeState for ControllerState {
@@ -218,8 +236,7 @@ impl ControllerState {
             && all_finite(&self.d_hat)
             && all_finite(&self.lambda1)
             && all_finite(&self.lambda2)
-            && self.interval.is_finite()
-            && self.interval >= 0.0
+            && self.interval.iter().all(|i| i.is_finite() && *i >= 0.0)
     }
 
     fn estimate(&self) -> Estimate {
@@ -280,6 +297,9 @@ pub struct ControlOutput {
     /// The measurement was farther than [`REACQUIRE_DISTANCE`] from the estimate, and the
     /// controller restarted from it (boundaries log this).
     pub restarted: bool,
+    /// Which groups of y were new measurements (a stale group's y was not used: the a-priori
+    /// estimate stood in for it).
+    pub fresh: Freshness,
 }
 
 /// The sample in progress: its output and what its commit needs.
@@ -291,6 +311,12 @@ struct Pending {
     lambda: AuxState,
     kin: Kinematics,
     drift: Vector6,
+    /// y where fresh, the a-priori x1_hat where stale: what the law and the prediction used.
+    y_used: Vector6,
+    /// The intervals since each group's last correction, before this sample.
+    interval: [f64; 2],
+    /// The discrete observer's gains each fresh group was corrected with, for the cache.
+    gains: [Option<(f64, CorrectionGains)>; 2],
 }
 
 /// The sampled-data tracking controller.
@@ -307,9 +333,10 @@ pub struct TrackingController {
     state: ControllerState,
     initialized: bool,
     pending: Option<Pending>,
-    /// The discrete observer's gains for `state.interval` (six `exp` per interval length, not
-    /// per sample).
-    gains: Option<(f64, CorrectionGains)>,
+    /// Per group, the discrete observer's gains for the last interval it was corrected after
+    /// (computed once per interval length, not per sample: six `exp`, or the Riccati solution
+    /// of a declared noise).
+    gains: [Option<(f64, CorrectionGains)>; 2],
 }
 
 impl TrackingController {
@@ -326,7 +353,7 @@ impl TrackingController {
             config: *config,
             model: Airship::new(config.nominal)?,
             eso: Observer::new(config.l, config.h, config.a1, config.a2, config.a3)?,
-            discrete: DiscreteObserver::new(&config.omega_o)?,
+            discrete: DiscreteObserver::of(config)?,
             bsmc: Bsmc {
                 c1: bnftsmc.aux.c1,
                 rho_s: bnftsmc.rho_s,
@@ -340,7 +367,7 @@ impl TrackingController {
             state: ControllerState::default(),
             initialized: false,
             pending: None,
-            gains: None,
+            gains: [None; 2],
         };
         c.reset();
         Ok(c)
@@ -368,6 +395,11 @@ impl TrackingController {
     /// The discrete observer.
     pub fn discrete_observer(&self) -> &DiscreteObserver {
         &self.discrete
+    }
+    /// The discrete observer's effective gains at sample time h and the poles of each channel's
+    /// error system (reported by `strato simulate --json`, the C ABI and the FMU log).
+    pub fn observer_report(&self, h: f64) -> ObserverReport {
+        self.discrete.report(h)
     }
     /// The observer this controller samples with.
     pub fn sampled_observer(&self) -> &dyn SampledObserver {
@@ -438,15 +470,16 @@ impl TrackingController {
     /// samples, so such a jump is a new start (an importer that feeds zeros before the first
     /// exchange, a relocated sensor), and correcting from it would only diverge.
     pub fn state_seen_from(&self, y: &Vector6) -> ControllerState {
-        self.seen_from(y).0
+        self.seen_from(y, Freshness::ALL).0
     }
 
-    /// [`Self::state_seen_from`], and whether y restarted the controller.
-    fn seen_from(&self, y: &Vector6) -> (ControllerState, bool) {
+    /// [`Self::state_seen_from`], and whether y restarted the controller. Only a fresh position
+    /// can restart it (a stale one is not a measurement).
+    fn seen_from(&self, y: &Vector6, fresh: Freshness) -> (ControllerState, bool) {
         if !self.initialized {
             return (ControllerState { x1_hat: *y, ..self.state }, false);
         }
-        let far = (0..3).any(|i| !((y[i] - self.state.x1_hat[i]).abs() <= REACQUIRE_DISTANCE));
+        let far = fresh.position && (0..3).any(|i| !((y[i] - self.state.x1_hat[i]).abs() <= REACQUIRE_DISTANCE));
         if far {
             (ControllerState { x1_hat: *y, ..self.fresh_state() }, true)
         } else {
@@ -471,11 +504,19 @@ impl TrackingController {
     /// The output at sample (t, y): the correction of the a-priori estimate with y, then the law.
     /// Computed once and cached until t or y (or the reference, or the state) changes.
     pub fn output(&mut self, t: f64, y: &Vector6) -> Result<&ControlOutput, StepError> {
+        self.output_fresh(t, y, Freshness::ALL)
+    }
+
+    /// [`Self::output`] where only the `fresh` groups of y are new measurements (a GNSS slower
+    /// than the loop, an outage): a stale group is not corrected, and its a-priori estimate
+    /// stands in for its y in the law. Cached until t, y or `fresh` changes.
+    pub fn output_fresh(&mut self, t: f64, y: &Vector6, fresh: Freshness) -> Result<&ControlOutput, StepError> {
         let cached = matches!(&self.pending, Some(p) if p.out.t.to_bits() == t.to_bits()
+            && p.out.fresh == fresh
             && p.out.y.iter().zip(y.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
         if !cached {
             self.pending = None;
-            self.pending = Some(self.sample(t, y)?);
+            self.pending = Some(self.sample(t, y, fresh)?);
         }
         match &self.pending {
             Some(p) => Ok(&p.out),
@@ -483,19 +524,35 @@ impl TrackingController {
         }
     }
 
-    fn sample(&self, t: f64, y: &Vector6) -> Result<Pending, StepError> {
+    fn sample(&self, t: f64, y: &Vector6, fresh: Freshness) -> Result<Pending, StepError> {
         check_inputs(t, y)?;
-        let kin = Kinematics::of_x1(y)?;
-        let (base, restarted) = self.seen_from(y);
+        let (base, restarted) = self.seen_from(y, fresh);
         let prior = base.estimate();
-        let post = match (self.config.observer, &self.gains) {
-            (ObserverKind::Discrete, Some((interval, g))) if *interval == base.interval => {
-                DiscreteObserver::correct_with(g, &prior, y)
+        let mut y_used = *y;
+        for i in (0..6).filter(|&i| !fresh.channel(i)) {
+            y_used[i] = prior.x1[i];
+        }
+        let kin = Kinematics::of_x1(&y_used)?;
+        let mut gains = [None; 2];
+        let post = match self.config.observer {
+            ObserverKind::Discrete => {
+                for (g, slot) in gains.iter_mut().enumerate() {
+                    let interval = base.interval[g];
+                    // No interval yet (the first sample, where x1_hat- = y): nothing to correct.
+                    if fresh.group(g) && interval > 0.0 {
+                        *slot = Some(match self.gains[g] {
+                            Some((i, cached)) if i == interval => (i, cached),
+                            _ => (interval, self.discrete.gains(interval)),
+                        });
+                    }
+                }
+                DiscreteObserver::correct_groups(&gains, &prior, y)
             }
-            _ => self.sampled_observer().correct(&prior, y, base.interval),
+            // The paper's ESO corrects inside its derivative, over the interval.
+            ObserverKind::Eso => self.eso.correct(&prior, y, base.interval[0]),
         };
         let reference = self.reference.at(t);
-        let e1 = reference.error_of(y);
+        let e1 = reference.error_of(&y_used);
         let e2_hat = post.x2 - reference.vel;
         let drift = self.model.drift(&kin, &post.x2);
         let input = LawInput {
@@ -525,8 +582,10 @@ impl TrackingController {
             x2_hat: post.x2,
             d_hat: post.d,
             restarted,
+            fresh,
         };
-        Ok(Pending { out, post, lambda: AuxState { lambda1: base.lambda1, lambda2: base.lambda2 }, kin, drift })
+        let lambda = AuxState { lambda1: base.lambda1, lambda2: base.lambda2 };
+        Ok(Pending { out, post, lambda, kin, drift, y_used, interval: base.interval, gains })
     }
 
     /// Advances over [t_k, t_k + h) from the output of the current sample, with y_k and sat(u_k)
@@ -542,9 +601,10 @@ impl TrackingController {
         let held = HeldSample {
             model: &self.model,
             kin: &p.kin,
-            y: &p.out.y,
+            y: &p.y_used,
             b_usat: self.model.input_gain(&p.kin, &p.out.u),
             drift: p.drift,
+            fresh: p.out.fresh,
         };
         let est = self.sampled_observer().predict(&p.post, &held, h, n);
         let lambda = p.lambda;
@@ -568,10 +628,12 @@ impl TrackingController {
             d_hat: est.d,
             lambda1: aux.lambda1,
             lambda2: aux.lambda2,
-            interval: h,
+            interval: core::array::from_fn(|g| if p.out.fresh.group(g) { h } else { p.interval[g] + h }),
         };
-        if self.config.observer == ObserverKind::Discrete && !matches!(self.gains, Some((i, _)) if i == h) {
-            self.gains = Some((h, self.discrete.gains(h)));
+        for (cache, used) in self.gains.iter_mut().zip(p.gains) {
+            if used.is_some() {
+                *cache = used;
+            }
         }
         self.initialized = true;
         self.pending = None;
@@ -613,7 +675,7 @@ impl TrackingController {
             }
             Law::Bsmc => (Vector6::zeros(), Vector6::zeros()),
         };
-        ControllerState { x1_hat, x2_hat, d_hat, lambda1, lambda2, interval: 0.0 }
+        ControllerState { x1_hat, x2_hat, d_hat, lambda1, lambda2, interval: [0.0; 2] }
     }
 }
 

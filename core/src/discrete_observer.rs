@@ -13,17 +13,25 @@
 //! The prediction is the exact zero-order-hold solution of the double integrator with a
 //! constant acceleration, and the gains place the error system's three poles at beta, so the
 //! estimate has no sampling bias at any T: one bandwidth omega_o serves 10 Hz and 1 kHz alike.
+//!
+//! A channel with a declared measurement noise std sigma > 0 uses instead the steady-state
+//! Kalman gains of the same model ([`crate::kalman`]; docs/control.md, "Declared measurement
+//! noise"), with its disturbance rate q as the process noise.
 use crate::error::ConfigError;
+use crate::kalman::{self, Pole};
 use crate::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
-use crate::Vector6;
+use crate::{Vector3, Vector6};
 
 /// The slowest sample time the discrete observer is meant for [s] (docs/control.md).
 pub const MAX_SAMPLE_TIME: f64 = 0.1;
 
-/// The per-channel bandwidth omega_o [rad/s] of the discrete observer.
+/// The per-channel bandwidth omega_o [rad/s] of the discrete observer, or, where a measurement
+/// noise is declared, that noise std and the disturbance rate of the Kalman gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiscreteObserver {
     omega_o: Vector6,
+    noise: Vector6,
+    rate: Vector6,
 }
 
 /// Correction gains of one sample interval T (per channel).
@@ -38,26 +46,82 @@ pub struct CorrectionGains {
 }
 
 impl DiscreteObserver {
-    /// Validates omega_o > 0 (finite) on every channel.
+    /// Validates omega_o > 0 (finite) on every channel; no measurement noise declared.
     pub fn new(omega_o: &[f64; 6]) -> Result<Self, ConfigError> {
         let c = crate::controller::ControllerConfig { omega_o: *omega_o, ..Default::default() };
-        crate::schema::find(&crate::schema::CONTROLLER, "omega_o").map_or(Ok(()), |p| p.validate(&c))?;
-        Ok(Self { omega_o: Vector6::from_row_slice(omega_o) })
+        Self::of(&c)
     }
 
-    /// The bandwidths [rad/s].
+    /// The observer of a configuration: omega_o, measurement_noise and disturbance_rate,
+    /// validated with the ranges of the parameter table.
+    pub fn of(c: &crate::controller::ControllerConfig) -> Result<Self, ConfigError> {
+        for key in ["omega_o", "measurement_noise", "disturbance_rate"] {
+            crate::schema::find(&crate::schema::CONTROLLER, key).map_or(Ok(()), |p| p.validate(c))?;
+        }
+        let v = Vector6::from_row_slice;
+        Ok(Self { omega_o: v(&c.omega_o), noise: v(&c.measurement_noise), rate: v(&c.disturbance_rate) })
+    }
+
+    /// The bandwidths [rad/s] (used on the channels without declared noise).
     pub fn omega_o(&self) -> &Vector6 {
         &self.omega_o
     }
 
-    /// The gains of an interval T > 0 (triple discrete pole at exp(-omega_o T)).
+    /// The declared measurement noise std per channel [m, rad] (0 = not declared).
+    pub fn measurement_noise(&self) -> &Vector6 {
+        &self.noise
+    }
+
+    /// The gains of an interval T > 0: on a channel with declared noise the steady-state Kalman
+    /// gains, elsewhere the triple discrete pole at exp(-omega_o T).
     pub fn gains(&self, t: f64) -> CorrectionGains {
         let beta = self.omega_o.map(|w| libm::exp(-w * t));
         let one_minus = beta.map(|b| 1.0 - b);
-        CorrectionGains {
+        let mut g = CorrectionGains {
             l1: beta.map(|b| 1.0 - b * b * b),
             l2: Vector6::from_fn(|i, _| 3.0 * one_minus[i] * one_minus[i] * (1.0 + beta[i]) / (2.0 * t)),
             l3: one_minus.map(|m| m * m * m / (t * t)),
+        };
+        for i in 0..6 {
+            if self.noise[i] > 0.0 {
+                // Validated sigma, q > 0 and T > 0 always have a solution; were the doubling ever
+                // to fail, the channel keeps its pole-placement gains rather than no correction.
+                if let Some(k) = kalman::steady_state_gain(t, self.noise[i], self.rate[i]) {
+                    (g.l1[i], g.l2[i], g.l3[i]) = (k[0], k[1], k[2]);
+                }
+            }
+        }
+        g
+    }
+
+    /// The effective gains over T and the poles of each channel's error system
+    /// e+ = (I - K H) A e+ (docs/control.md): what the boundaries report.
+    pub fn report(&self, t: f64) -> ObserverReport {
+        let gains = self.gains(t);
+        let poles = core::array::from_fn(|i| {
+            kalman::eigenvalues(&kalman::error_transition(t, &Vector3::new(gains.l1[i], gains.l2[i], gains.l3[i])))
+        });
+        ObserverReport { sample_time: t, declared: core::array::from_fn(|i| self.noise[i] > 0.0), gains, poles }
+    }
+
+    /// The correction of each group (0 = position, 1 = attitude) that has gains; a group
+    /// without (stale, or before the first interval) keeps its a-priori estimate exactly.
+    pub fn correct_groups(gains: &[Option<(f64, CorrectionGains)>; 2], prior: &Estimate, y: &Vector6) -> Estimate {
+        match gains {
+            [Some((_, g)), Some((_, h))] if g == h => Self::correct_with(g, prior, y),
+            [None, None] => *prior,
+            _ => {
+                let mut post = *prior;
+                for (grp, slot) in gains.iter().enumerate() {
+                    if let Some((_, g)) = slot {
+                        let full = Self::correct_with(g, prior, y);
+                        for i in 3 * grp..3 * grp + 3 {
+                            (post.x1[i], post.x2[i], post.d[i]) = (full.x1[i], full.x2[i], full.d[i]);
+                        }
+                    }
+                }
+                post
+            }
         }
     }
 
@@ -70,6 +134,19 @@ impl DiscreteObserver {
             d: prior.d + g.l3.component_mul(&e),
         }
     }
+}
+
+/// The discrete observer's gains at one sample time, and its error system's poles per channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverReport {
+    /// The sample time T [s].
+    pub sample_time: f64,
+    /// Per channel: true where the gains are the Kalman gains of a declared noise.
+    pub declared: [bool; 6],
+    /// L1, L2, L3 per channel.
+    pub gains: CorrectionGains,
+    /// The three discrete poles per channel (equivalent rate: [`Pole::rate`]).
+    pub poles: [[Pole; 3]; 6],
 }
 
 impl SampledObserver for DiscreteObserver {

@@ -65,6 +65,7 @@ pub mod discrete_observer;
 pub mod disturbance;
 pub mod dynamics;
 pub mod error;
+pub mod kalman;
 pub mod kinematics;
 pub mod metrics;
 pub mod noise;
@@ -77,6 +78,7 @@ pub mod sampled_observer;
 pub mod saturation;
 pub mod scenario;
 pub mod schema;
+pub mod sensors;
 pub mod simulation;
 pub mod switching;
 
@@ -90,7 +92,7 @@ pub type Vector3 = nalgebra::Vector3<f64>;
 pub type Matrix3 = nalgebra::Matrix3<f64>;
 
 pub use controller::{ControlOutput, ControllerConfig, ControllerState, Law, TrackingController};
-pub use discrete_observer::DiscreteObserver;
+pub use discrete_observer::{DiscreteObserver, ObserverReport};
 pub use disturbance::Disturbance;
 pub use dynamics::Airship;
 pub use error::{ConfigError, StepError};
@@ -99,9 +101,10 @@ pub use metrics::{Metrics, MetricsAccumulator};
 pub use params::{ModelParams, Preset};
 pub use plant::{Plant, PlantState};
 pub use reference::{Helix, Reference, ReferencePoint, ReferenceSource, SampledReference};
-pub use sampled_observer::{ObserverKind, SampledObserver, SamplingAdvice};
+pub use sampled_observer::{Freshness, ObserverKind, SampledObserver, SamplingAdvice};
 pub use saturation::Saturation;
 pub use scenario::{InitialState, Measurement, Scenario};
+pub use sensors::{AttitudeSensor, PositionSensor, Sensors};
 pub use simulation::{Sample, Simulation};
 pub use switching::Switching;
 

@@ -1,7 +1,9 @@
 //! Performance metrics of docs/scenario.md ("Metrics"; paper Table 2): left Riemann sums over the
 //! samples t_k of IAE, ITAE (t from the scenario start) and ISE of sat(u), plus the final error,
 //! the time after which |zeta_e| stays below 1 m and 0.1 m, peak |sat(u)| per channel and the
-//! total variation of sat(u) per second.
+//! total variation of sat(u) per second, and the RMS of |zeta_e| and |gamma_e| over the samples
+//! from a start time on (the second half of a run: with noise, the final error is one noisy
+//! sample).
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
@@ -30,6 +32,13 @@ pub struct Metrics {
     pub peak_u: [f64; 6],
     /// Total variation of sat(u) per second, per channel [N/s, N m/s].
     pub tv_u: [f64; 6],
+    /// RMS of |zeta_e| over the samples with t >= the accumulator's RMS start (the second half
+    /// of a scenario) [m]; 0 when none.
+    #[serde(default)]
+    pub rms_pos: f64,
+    /// RMS of |gamma_e| (yaw wrapped) over the same samples [rad].
+    #[serde(default)]
+    pub rms_att: f64,
 }
 
 impl Metrics {
@@ -60,6 +69,15 @@ pub struct MetricsAccumulator {
     samples: u64,
     /// Sum of the intervals, kept once an interval other than dt was recorded.
     span: Option<f64>,
+    /// Samples at t >= this count in the RMS errors [s].
+    #[serde(default)]
+    rms_from: f64,
+    /// Sums of dt |zeta_e|^2 and dt |gamma_e|^2 from `rms_from` on.
+    #[serde(default)]
+    square: [f64; 2],
+    /// Sum of the intervals from `rms_from` on.
+    #[serde(default)]
+    rms_span: f64,
 }
 
 const THRESHOLDS: [f64; 2] = [1.0, 0.1];
@@ -78,7 +96,16 @@ impl MetricsAccumulator {
             settle: [Some(0.0); 2],
             samples: 0,
             span: None,
+            rms_from: 0.0,
+            square: [0.0; 2],
+            rms_span: 0.0,
         }
+    }
+
+    /// The same accumulator with its RMS errors taken over t >= `t0` (0: the whole run).
+    pub fn with_rms_from(mut self, t0: f64) -> Self {
+        self.rms_from = t0;
+        self
     }
 
     fn note_position_error(&mut self, t: f64, e: &Vector6) {
@@ -118,6 +145,11 @@ impl MetricsAccumulator {
             }
         }
         self.prev_u = Some([u[0], u[1], u[2], u[3], u[4], u[5]]);
+        if t >= self.rms_from {
+            self.square[0] += dt * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+            self.square[1] += dt * (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
+            self.rms_span += dt;
+        }
         self.note_position_error(t, e);
         self.samples += 1;
     }
@@ -146,6 +178,16 @@ impl MetricsAccumulator {
             settle_0p1m: acc.settle[1],
             peak_u: self.peak,
             tv_u: tv,
+            rms_pos: self.rms(0),
+            rms_att: self.rms(1),
+        }
+    }
+
+    fn rms(&self, group: usize) -> f64 {
+        if self.rms_span > 0.0 {
+            libm::sqrt(self.square[group] / self.rms_span)
+        } else {
+            0.0
         }
     }
 }
@@ -171,6 +213,24 @@ mod tests {
         assert_eq!(r.tv_u, [0.0; 6]);
         // |zeta_e| = sqrt 3 until the end: it settles only at the final state.
         assert_eq!(r.settle_1m, Some(1.0));
+        assert!((r.rms_pos - libm::sqrt(3.0)).abs() < 1e-12 && r.rms_att == 0.0);
+    }
+
+    #[test]
+    fn rms_counts_the_samples_from_its_start() {
+        // |zeta_e| = 4 for t < 1 s and 1 after: over t >= 1 the RMS is 1 exactly; over the whole
+        // run the mean square is (4^2 + 1^2) / 2.
+        let run = |from: f64| {
+            let mut m = MetricsAccumulator::new(0.5).with_rms_from(from);
+            for k in 0..4 {
+                let e = if k < 2 { 4.0 } else { 1.0 };
+                m.record(k as f64 * 0.5, &Vector6::new(0.0, e, 0.0, 0.0, 0.0, 2.0 * e), &Vector6::zeros());
+            }
+            m.finish(2.0, &Vector6::zeros())
+        };
+        assert_eq!((run(1.0).rms_pos, run(1.0).rms_att), (1.0, 2.0));
+        assert!((run(0.0).rms_pos - libm::sqrt(8.5)).abs() < 1e-12);
+        assert_eq!(run(5.0).rms_pos, 0.0, "no sample in range");
     }
 
     #[test]

@@ -86,8 +86,17 @@ impl SampledObserver for Observer {
 
     /// The observer equations with y held, in `substeps` equal RK4 steps over h.
     fn predict(&self, post: &Estimate, held: &HeldSample<'_>, h: f64, substeps: u32) -> Estimate {
+        let all = held.fresh == crate::sampled_observer::Freshness::ALL;
         let f = |s: &Estimate, drift: Vector6| {
-            let e0 = Self::output_error(held.y, &s.x1);
+            let mut e0 = Self::output_error(held.y, &s.x1);
+            if !all {
+                // A stale group is only predicted: no output error drives it.
+                for i in 0..6 {
+                    if !held.fresh.channel(i) {
+                        e0[i] = 0.0;
+                    }
+                }
+            }
             let (x1, x2, d) = self.derivative(&e0, &s.x2, &s.d, &drift, &held.b_usat);
             Estimate { x1, x2, d }
         };

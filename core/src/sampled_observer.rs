@@ -46,6 +46,52 @@ impl OdeState for Estimate {
     }
 }
 
+/// Which groups of y carry a new measurement at a sample (docs/control.md, "Declared measurement
+/// noise": multi-rate sensors and outages). The observer corrects a group only when it is fresh
+/// and otherwise predicts; a stale group's value of y is not used (the prediction stands in).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Freshness {
+    /// Position (x, y, z): a new GNSS fix.
+    pub position: bool,
+    /// Attitude (phi, theta, psi): a new AHRS output.
+    pub attitude: bool,
+}
+
+impl Freshness {
+    /// Both groups fresh: every sample a full measurement (the default everywhere).
+    pub const ALL: Self = Self { position: true, attitude: true };
+
+    /// Group g (0 = position, channels 0-2; 1 = attitude, channels 3-5).
+    pub fn group(&self, g: usize) -> bool {
+        if g == 0 {
+            self.position
+        } else {
+            self.attitude
+        }
+    }
+
+    /// Whether channel i (0-5) is fresh.
+    pub fn channel(&self, i: usize) -> bool {
+        self.group(i / 3)
+    }
+
+    /// As a bit mask (bit 0 position, bit 1 attitude): the C ABI's and the FMU state's form.
+    pub fn bits(&self) -> u32 {
+        u32::from(self.position) | (u32::from(self.attitude) << 1)
+    }
+
+    /// From a bit mask (bits above 1 ignored).
+    pub fn from_bits(b: u32) -> Self {
+        Self { position: b & 1 != 0, attitude: b & 2 != 0 }
+    }
+}
+
+impl Default for Freshness {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
 /// What is held over a sample interval: y_k, its kinematics, B(y_k) sat(u_k), and
 /// F(y_k, x2_hat) at the corrected estimate (already computed by the law).
 #[derive(Debug, Clone, Copy)]
@@ -60,6 +106,8 @@ pub struct HeldSample<'a> {
     pub b_usat: Vector6,
     /// F(y_k, x2_hat) at the corrected estimate.
     pub drift: Vector6,
+    /// Which groups of y_k are new measurements (an integrating observer corrects only those).
+    pub fresh: Freshness,
 }
 
 /// The two operations of an observer in a sampled controller.

@@ -10,6 +10,7 @@ use crate::params::ModelParams;
 use crate::plant::PlantState;
 use crate::reference::Helix;
 use crate::sampled_observer::ObserverKind;
+use crate::sensors::Sensors;
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
@@ -145,8 +146,10 @@ pub struct Scenario {
     pub reference: Helix,
     /// The lumped disturbance.
     pub disturbance: Disturbance,
-    /// Measurement noise on y.
+    /// Measurement noise on y (its seed also drives `[sensors]`' noise).
     pub noise: MeasurementNoise,
+    /// The navigation sensors: noise per group, rates, outages.
+    pub sensors: Sensors,
     /// Controller gains, limits and law (its nominal model is `model`).
     pub controller: ControllerConfig,
 }
@@ -164,6 +167,7 @@ impl Default for Scenario {
             reference: Helix::default(),
             disturbance: Disturbance::default(),
             noise: MeasurementNoise::default(),
+            sensors: Sensors::default(),
             controller: ControllerConfig::default(),
         }
     }
@@ -189,6 +193,15 @@ impl Scenario {
             Measurement::Sampled => self.controller.observer,
         };
         ControllerConfig { nominal: self.model, observer, ..self.controller }
+    }
+
+    /// The white noise on y the run draws: `[sensors]` where it declares noise, else `[noise]`.
+    pub fn measurement_noise(&self) -> MeasurementNoise {
+        if self.sensors.has_noise() {
+            MeasurementNoise { std: self.sensors.std(), seed: self.noise.seed }
+        } else {
+            self.noise
+        }
     }
 
     /// The plant's longest RK4 substep in `sampled` measurement [s].
@@ -259,6 +272,28 @@ impl Scenario {
         }
         self.disturbance.validate()?;
         self.noise.validate()?;
+        self.sensors.validate(self.dt)?;
+        if self.sensors.has_noise() && !self.noise.is_zero() {
+            let i = self.noise.std.iter().position(|s| *s != 0.0).unwrap_or(0);
+            return Err(ConfigError::at(
+                "std",
+                i,
+                self.noise.std[i],
+                "0 when [sensors] declares the noise (give it in one place)",
+            )
+            .in_section("noise"));
+        }
+        if self.measurement == Measurement::Continuous && !self.sensors.always_fresh() {
+            let (key, v) = if self.sensors.position_rate != 0.0 {
+                ("position_rate", self.sensors.position_rate)
+            } else if self.sensors.attitude_rate != 0.0 {
+                ("attitude_rate", self.sensors.attitude_rate)
+            } else {
+                ("outages", self.sensors.outages.as_slice()[0][0])
+            };
+            return Err(ConfigError::new(key, v, "0 / none with measurement = \"continuous\" (rates and outages are samples: use measurement = \"sampled\")")
+                .in_section("sensors"));
+        }
         self.model.validate().map_err(|e| e.in_section("model"))?;
         self.controller_config().validate().map_err(|e| e.in_section("controller"))?;
         // The model is valid, so an invalid plant comes from the mismatch.

@@ -112,6 +112,9 @@ const ACCEL: [&str; 6] = ["m/s2", "m/s2", "m/s2", "rad/s2", "rad/s2", "rad/s2"];
 const INPUT: [&str; 6] = ["N", "N", "N", "N.m", "N.m", "N.m"];
 const BANDWIDTH: [&str; 6] = ["rad/s"; 6];
 const SECOND: [&str; 6] = ["s"; 6];
+const NOISE: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
+/// Units of q: m/s^2 per sqrt(s) and rad/s^2 per sqrt(s) (FMU unit names m/s2.5, rad/s2.5).
+const DISTURBANCE_RATE: [&str; 6] = ["m/s2.5", "m/s2.5", "m/s2.5", "rad/s2.5", "rad/s2.5", "rad/s2.5"];
 
 fn finite(v: f64) -> bool {
     v.is_finite()
@@ -195,7 +198,7 @@ pub const REFERENCE_SOURCE_CODES: &[(i32, &str)] = &[(1, "helix"), (2, "external
 
 /// Every setting of [`ControllerConfig`] except its nominal model (see [`MODEL`]).
 #[rustfmt::skip] // one entry per line: the line that defines the parameter
-pub static CONTROLLER: [Parameter<ControllerConfig>; 22] = [
+pub static CONTROLLER: [Parameter<ControllerConfig>; 24] = [
     code!("law", law, Law, Fixed, "control law: 1 = BNFTSMC (the paper's), 2 = BSMC (the baseline)",
         "1 (bnftsmc) or 2 (bsmc)"),
     code!("observer", observer, ObserverKind, Fixed,
@@ -204,6 +207,12 @@ pub static CONTROLLER: [Parameter<ControllerConfig>; 22] = [
         "1 (eso) or 2 (discrete)"),
     channels!("omega_o", omega_o, BANDWIDTH, Tunable, "discrete-observer bandwidth", "omega_o > 0 rad/s (and finite)",
         |_, _, v| positive(v)),
+    channels!("measurement_noise", measurement_noise, NOISE, Tunable,
+        "declared measurement noise std of y (0 = not declared: omega_o sets the gains; > 0: the discrete \
+         observer's steady-state Kalman gains)", ">= 0 and finite", |_, _, v| non_negative(v)),
+    channels!("disturbance_rate", disturbance_rate, DISTURBANCE_RATE, Tunable,
+        "rate of change of the lumped disturbance D (random-walk intensity q of the Kalman gains)",
+        "disturbance_rate > 0 (and finite)", |_, _, v| positive(v)),
     scalar!("l", l, ONE, Tunable, "ESO scaling gain l", "l > 0", |_, _, v| positive(v)),
     scalar!("h", h, ONE, Tunable, "ESO gain h", "h > l", |c, _, v| v.is_finite() && v > c.l),
     scalar!("a1", a1, ONE, Tunable, "ESO gain a1", "a1 > 0 (A Hurwitz)", |_, _, v| positive(v)),

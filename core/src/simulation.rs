@@ -13,6 +13,7 @@ use crate::noise::NoiseSource;
 use crate::plant::{Plant, PlantState};
 use crate::reference::{Reference, ReferenceSource};
 use crate::rk4::{rk4, OdeState};
+use crate::sampled_observer::Freshness;
 use crate::scenario::{Measurement, Scenario};
 use crate::Vector6;
 
@@ -124,6 +125,8 @@ pub struct Simulation {
     initial_controller: TrackingController,
     state: PlantState,
     noise: NoiseSource,
+    /// The last measurement of each group (a group without a new one at a sample keeps it).
+    held_y: Vector6,
     t: f64,
     k: u64,
     steps: u64,
@@ -145,11 +148,12 @@ impl Simulation {
             initial_controller: controller.clone(),
             controller,
             state: scenario.initial.state(),
-            noise: NoiseSource::new(scenario.noise),
+            noise: NoiseSource::new(scenario.measurement_noise()),
+            held_y: Vector6::zeros(),
             t: 0.0,
             k: 0,
             steps: scenario.steps(),
-            metrics: MetricsAccumulator::new(scenario.dt),
+            metrics: Self::accumulator(scenario),
         })
     }
 
@@ -157,10 +161,16 @@ impl Simulation {
     pub fn reset(&mut self) {
         self.controller = self.initial_controller.clone();
         self.state = self.scenario.initial.state();
-        self.noise = NoiseSource::new(self.scenario.noise);
+        self.noise = NoiseSource::new(self.scenario.measurement_noise());
+        self.held_y = Vector6::zeros();
         self.t = 0.0;
         self.k = 0;
-        self.metrics = MetricsAccumulator::new(self.scenario.dt);
+        self.metrics = Self::accumulator(&self.scenario);
+    }
+
+    /// The metrics of a run: RMS errors over its second half (docs/scenario.md, "Metrics").
+    fn accumulator(scenario: &Scenario) -> MetricsAccumulator {
+        MetricsAccumulator::new(scenario.dt).with_rms_from(0.5 * scenario.duration)
     }
 
     /// The scenario.
@@ -222,10 +232,17 @@ impl Simulation {
         let t = self.time();
         let mut noise = self.noise;
         let n = noise.draw();
-        let y = self.state.x1 + n;
+        let measured = self.state.x1 + n;
+        let sensors = &self.scenario.sensors;
+        let fresh = if sensors.always_fresh() { Freshness::ALL } else { sensors.fresh_at(self.k, t, dt) };
+        let y = if fresh == Freshness::ALL || self.k == 0 {
+            measured
+        } else {
+            Vector6::from_fn(|i, _| if fresh.channel(i) { measured[i] } else { self.held_y[i] })
+        };
         let kin = Kinematics::of_x1(&self.state.x1)?;
         let x2 = kin.r(&self.state.nu);
-        let out = *self.controller.output(t, &y)?;
+        let out = *self.controller.output_fresh(t, &y, fresh)?;
         let sample = self.sample(t, x2, &out);
         match self.scenario.measurement {
             Measurement::Sampled => {
@@ -258,6 +275,7 @@ impl Simulation {
         }
         self.metrics.record_over(t, dt, &sample.e1, &sample.u);
         self.noise = noise;
+        self.held_y = y;
         self.t = t + dt;
         self.k += 1;
         Ok(sample)
