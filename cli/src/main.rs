@@ -123,17 +123,21 @@ enum Command {
     /// observers, 5 Hz to 5 kHz), CSVs, figures 4-18, report.html.
     Paper {
         /// Simulated time [s].
-        #[arg(long, default_value_t = 200.0)]
+        #[arg(long, default_value_t = 200.0, allow_negative_numbers = true)]
         duration: f64,
         /// Step of the continuous analysis (Table 2) [s]; the sampled runs use their own rates.
-        #[arg(long, default_value_t = 0.001)]
+        #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
         dt: f64,
         /// Output folder.
         #[arg(long, default_value = "out/paper")]
         out: PathBuf,
-        /// Interval between CSV rows [s]; 0 writes every step.
-        #[arg(long, default_value_t = 0.01)]
+        /// Interval between CSV rows [s]; 0 writes every step. The default keeps the six CSVs
+        /// near 1.5 MB each (every signal of every step is --full-traces).
+        #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
         csv_interval: f64,
+        /// Write every step of every CSV run (about 0.75 GB for the 200 s paper run).
+        #[arg(long, conflicts_with = "csv_interval")]
+        full_traces: bool,
         /// Only this observer in the sampled runs (default: both).
         #[arg(long, value_enum)]
         observer: Option<ObserverArg>,
@@ -160,11 +164,12 @@ enum Command {
         /// Discrete-observer bandwidth [rad/s]: one number for all six channels, or six comma-separated.
         #[arg(long, value_name = "W", value_parser = parse_omega_o, allow_negative_numbers = true)]
         omega_o: Option<[f64; 6]>,
+        // Negative numbers are values, so that the scenario's validator names the range.
         /// Simulated time [s].
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Step and sample time [s].
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         dt: Option<f64>,
         /// Print the metrics as one JSON object.
         #[arg(long)]
@@ -239,8 +244,10 @@ enum Command {
         #[arg(long, value_name = "FILE", requires = "plant_fmu")]
         plant_names: Option<PathBuf>,
     },
-    /// Core's metrics of a closed loop run elsewhere, from its trace (CSV: `t,h,e.x..e.psi,u.Fx..u.Mz`
-    /// per sample, then `t_end,,e_final...`), printed as the JSON of `simulate --json`.
+    /// Core's metrics of a closed loop run elsewhere, from its trace (a CSV: t, h, e1 and sat(u)
+    /// per sample, then a final row of t_end and e1 with u empty; `simulate --csv` writes one),
+    /// printed as the JSON of `simulate --json`.
+    #[command(after_help = score::FORMAT)]
     Score {
         /// The trace (`-` or absent: standard input).
         trace: Option<PathBuf>,
@@ -265,7 +272,8 @@ fn emit(text: &str) {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Paper { duration, dt, out, csv_interval, observer, omega_o } => {
+        Command::Paper { duration, dt, out, csv_interval, full_traces, observer, omega_o } => {
+            let csv_interval = if full_traces { 0.0 } else { csv_interval };
             let observers = match observer {
                 Some(o) => vec![o.kind()],
                 None => vec![strato_core::ObserverKind::Discrete, strato_core::ObserverKind::Eso],
@@ -508,7 +516,7 @@ fn main() -> ExitCode {
             };
             match text.and_then(|t| score::score(&t, &origin)) {
                 Ok(m) => {
-                    emit(&format!("{}\n", serde_json::to_string(&m).expect("metrics serialise")));
+                    emit(&format!("{}\n", simulate::json(&m)));
                     ExitCode::SUCCESS
                 }
                 Err(e) => {

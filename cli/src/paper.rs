@@ -114,7 +114,7 @@ pub fn run_one(
         (true, Some((dir, interval))) => {
             let path = dir.join(job.csv_name());
             let every = if interval <= 0.0 { 1 } else { (interval / sc.dt).round().max(1.0) as u64 };
-            Some((CsvSink::create(&path, every).map_err(|e| format!("{}: {e}", path.display()))?, path))
+            Some((CsvSink::create(&path, every, sc.dt).map_err(|e| format!("{}: {e}", path.display()))?, path))
         }
         _ => None,
     };
@@ -155,7 +155,7 @@ pub fn run_one(
         if let Some(e) = io_err {
             return Err(format!("{}: {e}", path.display()));
         }
-        c.finish().map_err(|e| format!("{}: {e}", path.display()))?;
+        c.finish(&sim).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     let outcome = match refused {
         Some(r) => {
@@ -226,6 +226,9 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
         base.controller.omega_o = w;
     }
     base.validate().map_err(|e| e.to_string())?;
+    if !(opts.csv_interval >= 0.0 && opts.csv_interval.is_finite()) {
+        return Err(format!("invalid --csv-interval = {}: allowed >= 0 s (0 = every step)", opts.csv_interval));
+    }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     let jobs = jobs(opts);
     for j in &jobs {

@@ -2,7 +2,7 @@
 use crate::csv::CsvSink;
 use std::path::Path;
 use std::process::ExitCode;
-use strato_core::{Law, Measurement, ObserverKind, Preset, Scenario, Simulation, StepError};
+use strato_core::{Law, Measurement, Metrics, ObserverKind, Preset, Scenario, Simulation, StepError};
 
 /// Command-line overrides of the scenario.
 pub struct Overrides {
@@ -88,6 +88,32 @@ pub fn refusal(t: f64, e: &StepError) -> String {
     }
 }
 
+/// The JSON of `simulate --json` and `score`: core's metrics, then |zeta_e| and |gamma_e| at
+/// the end (the figures the docs quote, computed by core).
+#[derive(serde::Serialize)]
+pub struct Report<'a> {
+    #[serde(flatten)]
+    metrics: &'a Metrics,
+    final_position_error: f64,
+    final_attitude_error: f64,
+}
+
+impl<'a> Report<'a> {
+    /// The report of a run's metrics.
+    pub fn of(metrics: &'a Metrics) -> Self {
+        Self {
+            metrics,
+            final_position_error: metrics.final_position_error(),
+            final_attitude_error: metrics.final_attitude_error(),
+        }
+    }
+}
+
+/// The metrics as one JSON object (the keys in the order of docs/scenario.md).
+pub fn json(metrics: &Metrics) -> String {
+    serde_json::to_string(&Report::of(metrics)).expect("metrics serialise")
+}
+
 /// Runs one scenario. Exit code 2 for a bad scenario or a run that core refused (divergence,
 /// singular attitude), 1 for an output error.
 pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> ExitCode {
@@ -102,13 +128,14 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
     for n in notes(&sim, o) {
         eprintln!("{n}");
     }
-    let mut sink = match csv.map(|p| CsvSink::create(p, 1).map_err(|e| format!("{}: {e}", p.display()))).transpose() {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("strato: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let mut sink =
+        match csv.map(|p| CsvSink::create(p, 1, s.dt).map_err(|e| format!("{}: {e}", p.display()))).transpose() {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("strato: {e}");
+                return ExitCode::from(2);
+            }
+        };
     let mut io_err = None;
     let result = sim.run(|sample| {
         if let Some(c) = sink.as_mut() {
@@ -118,7 +145,7 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
         }
     });
     if let Some(c) = sink {
-        if let Err(e) = c.finish() {
+        if let Err(e) = c.finish(&sim) {
             io_err.get_or_insert(e);
         }
     }
@@ -137,7 +164,7 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     if json {
-        let _ = writeln!(out, "{}", serde_json::to_string(&metrics).expect("metrics serialise"));
+        let _ = writeln!(out, "{}", self::json(&metrics));
     } else {
         let observer = match s.measurement {
             Measurement::Continuous => "the paper's ESO, joint RK4".to_string(),
@@ -156,7 +183,7 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
             s.duration,
             s.dt
         );
-        let v = serde_json::to_value(metrics).expect("metrics serialise");
+        let v = serde_json::to_value(Report::of(&metrics)).expect("metrics serialise");
         if let Some(map) = v.as_object() {
             for (k, v) in map {
                 if writeln!(out, "  {k:<12} {v}").is_err() {

@@ -41,7 +41,8 @@ fn print_default_round_trips_through_simulate() {
 fn json_has_the_documented_keys() {
     let out = strato(&["simulate", "--duration", "1", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let keys = "iae_pos iae_att itae_pos itae_att ise_force ise_torque final_error settle_1m settle_0p1m peak_u tv_u";
+    let keys = "iae_pos iae_att itae_pos itae_att ise_force ise_torque final_error settle_1m settle_0p1m peak_u tv_u \
+                final_position_error final_attitude_error";
     for k in keys.split(' ') {
         assert!(v.get(k).is_some(), "missing {k}");
     }
@@ -218,9 +219,72 @@ fn paper_writes_csvs_figures_and_report() {
     for c in ["t", "x", "u_Fx", "uraw_Mz", "est_dx", "esterr_dpsi", "D_x", "Dhat_psi", "s_x"] {
         assert!(header.split(',').any(|h| h == c), "no column {c}");
     }
-    // The 100 Hz CSV holds one row per 10 ms sample.
+    // By default a row every 0.2 s (times on the grid), then the final row at the end time.
     let sampled = std::fs::read_to_string(dir.join("bsmc_sampled_discrete_100hz.csv")).unwrap();
-    assert_eq!(sampled.lines().count(), 1 + 800);
+    let times: Vec<&str> = sampled.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(times.len(), 40 + 1);
+    assert_eq!((times[1], times[39], times[40]), ("0.2", "7.8", "8"));
+    let size: u64 = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().metadata().unwrap().len()).sum();
+    assert!(size < 2_000_000, "8 s of output: {size} bytes");
+}
+
+#[test]
+fn paper_full_traces_write_every_step() {
+    let dir = std::env::temp_dir().join(format!("strato-paper-full-test-{}", std::process::id()));
+    let out = strato(&[
+        "paper",
+        "--duration",
+        "1",
+        "--observer",
+        "discrete",
+        "--full-traces",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap().lines().count();
+    assert_eq!(lines("bsmc_sampled_discrete_100hz.csv"), 1 + 100 + 1);
+    assert_eq!(lines("bnftsmc_continuous.csv"), 1 + 1000 + 1);
+    let (err, _) = refused(&["paper", "--csv-interval", "-1", "--out", dir.to_str().unwrap()]);
+    assert!(err.contains("invalid --csv-interval = -1: allowed >= 0 s"), "{err}");
+}
+
+#[test]
+fn negative_numbers_reach_the_validator() {
+    // `--dt -0.01` is a value, not an unknown flag: the scenario's range check answers.
+    let (err, _) = refused(&["simulate", "--dt", "-0.01"]);
+    assert!(err.contains("dt = -0.01") && err.contains("allowed"), "{err}");
+    let (err, _) = refused(&["simulate", "--duration", "-5"]);
+    assert!(err.contains("duration = -5") && err.contains("allowed"), "{err}");
+}
+
+#[test]
+fn json_ends_with_the_final_error_norms() {
+    let out = strato(&["simulate", "--measurement", "sampled", "--dt", "0.01", "--duration", "5", "--json"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let e: Vec<f64> = v["final_error"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let norm = |a: &[f64]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    assert_eq!(v["final_position_error"].as_f64().unwrap(), norm(&e[..3]));
+    assert_eq!(v["final_attitude_error"].as_f64().unwrap(), norm(&e[3..]));
+    assert!(text.trim_end().ends_with('}') && text.find("\"final_attitude_error\"") > text.find("\"tv_u\""), "{text}");
+}
+
+#[test]
+fn simulate_csv_chains_into_score() {
+    // `simulate --csv` then `score` of that file: the JSON of `simulate --json`, byte for byte.
+    for mode in ["continuous", "sampled"] {
+        let csv = std::env::temp_dir().join(format!("strato-chain-{}-{mode}.csv", std::process::id()));
+        let args = ["simulate", "--measurement", mode, "--dt", "0.01", "--duration", "20"];
+        let run = strato(&[&args[..], &["--json", "--csv", csv.to_str().unwrap()]].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let scored = strato(&["score", csv.to_str().unwrap()]);
+        assert!(scored.status.success(), "{}", String::from_utf8_lossy(&scored.stderr));
+        assert_eq!(String::from_utf8_lossy(&scored.stdout), String::from_utf8_lossy(&run.stdout), "{mode}");
+        std::fs::remove_file(&csv).ok();
+    }
+    let help = String::from_utf8(strato(&["score", "--help"]).stdout).unwrap();
+    assert!(help.contains("final row") && help.contains("u.Fx ... u.Mz") && help.contains("simulate --csv"), "{help}");
 }
 
 #[test]

@@ -33,7 +33,14 @@ printf '[controller]\nobserver = "discrete"\n' >"$out/discrete.toml"
 ref() { # ref NAME ARGS...: the CLI's metrics as JSON; stderr (the CLI's sampling advice) apart
   local name="$1"
   shift
-  "$strato" simulate "$@" --json >"$out/cli-$name.json" 2>"$out/cli-$name.stderr"
+  # The JSON without the two norms the CLI adds (derived from final_error): the rest is core's
+  # Metrics, which the package's metrics() must equal key for key.
+  "$strato" simulate "$@" --json 2>"$out/cli-$name.stderr" | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+for k in ("final_position_error", "final_attitude_error"):
+    d.pop(k)
+print(json.dumps(d))' >"$out/cli-$name.json"
 }
 for law in bnftsmc bsmc; do
   # 60 s, the paper's continuous analysis, and sampled at 1 kHz with the paper's ESO.
