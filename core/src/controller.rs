@@ -643,10 +643,16 @@ impl TrackingController {
     /// One whole sample: [`Self::output`] at (t, y), then [`Self::commit`] over h. Returns what
     /// went to the actuators and why; a refused sample changes nothing.
     pub fn step(&mut self, t: f64, y: &Vector6, h: f64) -> Result<ControlOutput, StepError> {
+        self.step_fresh(t, y, Freshness::ALL, h)
+    }
+
+    /// [`Self::step`] where only the `fresh` groups of y are new measurements
+    /// ([`Self::output_fresh`]): the C ABI's step with a freshness mask.
+    pub fn step_fresh(&mut self, t: f64, y: &Vector6, fresh: Freshness, h: f64) -> Result<ControlOutput, StepError> {
         if !valid_step(h, self.config.max_step) {
             return Err(StepError::InvalidStep { dt: h });
         }
-        let out = *self.output(t, y)?;
+        let out = *self.output_fresh(t, y, fresh)?;
         if let Err(e) = self.commit(h) {
             self.pending = None;
             return Err(e);
