@@ -5,19 +5,38 @@
 //   node tests/wasm/bench.mjs
 import fs from 'node:fs';
 import os from 'node:os';
-import net from 'node:net';
 import path from 'node:path';
-import { spawn, execFileSync } from 'node:child_process';
-import { chromium } from 'playwright-core';
+import { execFileSync } from 'node:child_process';
+import { serve, launch, routeHooks, installHooks } from './demo-page.mjs';
 
 const root = path.resolve(import.meta.dirname, '../..');
 const strato = path.join(root, 'target/release/strato');
 const REPEAT = 3;
 const CASES = [
-  { label: 'continuous (paper), 1 kHz', args: ['--measurement', 'continuous'], scenario: { measurement: 'continuous' }, samples: 200_000 },
-  { label: "sampled 1 kHz, paper's ESO", args: ['--measurement', 'sampled', '--observer', 'eso'], scenario: { measurement: 'sampled', controller: { observer: 'eso' } }, samples: 200_000 },
-  { label: 'sampled 100 Hz, discrete observer', args: ['--measurement', 'sampled', '--dt', '0.01'], scenario: { measurement: 'sampled', dt: 0.01 }, samples: 20_000 },
-  { label: 'the same, plant_max_step = 10 ms', args: [plantFile(), '--measurement', 'sampled', '--dt', '0.01'], scenario: { measurement: 'sampled', dt: 0.01, plant_max_step: 0.01 }, samples: 20_000 },
+  {
+    label: 'continuous (paper), 1 kHz',
+    args: ['--measurement', 'continuous'],
+    scenario: { measurement: 'continuous' },
+    samples: 200_000,
+  },
+  {
+    label: "sampled 1 kHz, paper's ESO",
+    args: ['--measurement', 'sampled', '--observer', 'eso'],
+    scenario: { measurement: 'sampled', controller: { observer: 'eso' } },
+    samples: 200_000,
+  },
+  {
+    label: 'sampled 100 Hz, discrete observer',
+    args: ['--measurement', 'sampled', '--dt', '0.01'],
+    scenario: { measurement: 'sampled', dt: 0.01 },
+    samples: 20_000,
+  },
+  {
+    label: 'the same, plant_max_step = 10 ms',
+    args: [plantFile(), '--measurement', 'sampled', '--dt', '0.01'],
+    scenario: { measurement: 'sampled', dt: 0.01, plant_max_step: 0.01 },
+    samples: 20_000,
+  },
 ];
 
 /** A scenario file with the plant stepped at 10 ms (the CLI has no flag for plant_max_step). */
@@ -32,56 +51,60 @@ function native(args) {
   let best = Infinity;
   for (let i = 0; i < REPEAT; i++) {
     const t0 = process.hrtime.bigint();
-    execFileSync(strato, ['simulate', ...args, '--duration', '200', '--json'], { stdio: ['ignore', 'ignore', 'ignore'] });
+    execFileSync(strato, ['simulate', ...args, '--duration', '200', '--json'], {
+      stdio: ['ignore', 'ignore', 'ignore'],
+    });
     best = Math.min(best, Number(process.hrtime.bigint() - t0) / 1e9);
   }
   return best;
 }
 
-const port = await new Promise((resolve) => {
-  const s = net.createServer().listen(0, '127.0.0.1', () => {
-    const p = s.address().port;
-    s.close(() => resolve(p));
-  });
-});
-const server = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1'], { cwd: path.join(root, 'wasm/www'), stdio: 'ignore' });
-await new Promise((r) => setTimeout(r, 700));
-const context = await chromium.launchPersistentContext(fs.mkdtempSync(path.join(os.tmpdir(), 'strato-bench-')), {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const server = await serve(path.join(root, 'wasm/www'));
+const context = await launch();
 const page = context.pages()[0] ?? (await context.newPage());
-await page.goto(`http://127.0.0.1:${port}/index.html`);
-await page.waitForFunction(() => window.strato?.ready === true);
+await routeHooks(page, server.url);
+await page.goto(`${server.url}index.html`);
+await installHooks(page);
 
 const rows = [];
 for (const c of CASES) {
-  const wasm = await page.evaluate(async ({ scenario, REPEAT }) => {
-    const { Simulation } = await import('./pkg/strato_wasm.js');
-    let best = Infinity;
-    for (let i = 0; i < REPEAT; i++) {
-      const sim = new Simulation({ duration: 200, ...scenario });
-      const t0 = performance.now();
-      sim.advance(1e9);
-      best = Math.min(best, (performance.now() - t0) / 1000);
-      sim.free();
-    }
-    return best;
-  }, { scenario: c.scenario, REPEAT });
+  const wasm = await page.evaluate(
+    async ({ scenario, repeat }) => {
+      const { Simulation } = await import('./pkg/strato_wasm.js');
+      let best = Infinity;
+      for (let i = 0; i < repeat; i++) {
+        const sim = new Simulation({ duration: 200, ...scenario });
+        const t0 = performance.now();
+        sim.advance(1e9);
+        best = Math.min(best, (performance.now() - t0) / 1000);
+        sim.free();
+      }
+      return best;
+    },
+    { scenario: c.scenario, repeat: REPEAT },
+  );
   rows.push({ ...c, nat: native(c.args), wasm });
 }
 const live = [];
-for (const [label, patch] of [['default state: sampled 100 Hz, discrete observer', {}], ['continuous 1 kHz', { measurement: 'continuous', dt: 1e-3 }]]) {
+for (const [label, patch] of [
+  ['default state: sampled 100 Hz, discrete observer', {}],
+  ['continuous 1 kHz', { measurement: 'continuous', dt: 1e-3 }],
+]) {
   const t0 = Date.now();
   await page.evaluate((p) => window.strato.runToEnd({ duration: 200, ...p }), patch);
-  live.push(`live page, ${label}, both laws with plots and 3-D view, max speed: ${(200 / ((Date.now() - t0) / 1000)).toFixed(0)}x real time`);
+  live.push(
+    `live page, ${label}, both laws with plots and 3-D view, max speed: ${(200 / ((Date.now() - t0) / 1000)).toFixed(0)}x real time`,
+  );
 }
 await context.close();
-server.kill();
+server.close();
 
-console.log(`machine: ${os.cpus().length} x ${os.cpus()[0].model}, load average ${os.loadavg()[0].toFixed(1)}; chromium ${execFileSync('/usr/bin/chromium', ['--version']).toString().trim()}`);
-console.log('| 200 s paper run | samples | native (strato simulate, whole process) | wasm in Chromium | wasm / native speed |');
+console.log(
+  `machine: ${os.cpus().length} x ${os.cpus()[0].model}, load average ${os.loadavg()[0].toFixed(1)}; chromium ${execFileSync('/usr/bin/chromium', ['--version']).toString().trim()}`,
+);
+console.log(
+  '| 200 s paper run | samples | native (strato simulate, whole process) | wasm in Chromium | wasm / native speed |',
+);
 console.log('|---|---|---|---|---|');
 const ms = (s) => `${(s * 1000).toFixed(0)} ms`;
 for (const { label, samples, nat, wasm } of rows)

@@ -37,10 +37,20 @@ test('package.json points at the built module and its TypeScript types', () => {
   const meta = JSON.parse(fs.readFileSync(path.join(pkg, 'package.json'), 'utf8'));
   for (const f of [meta.main, meta.types, ...meta.files]) assert.ok(fs.existsSync(path.join(pkg, f)), f);
   const dts = fs.readFileSync(path.join(pkg, meta.types), 'utf8');
-  for (const s of ['export class Simulation', 'export interface Metrics', 'metrics(): Metrics', 'export function columns(): string[]', 'setLaw(law: string): void',
-    'setObserver(observer: string): void', 'setOmegaO(omega_o: number | number[]): void', 'readonly samplingAdvice: string | undefined',
-    'setParameter(key: string, values: number | string | number[]): void', 'parameter(key: string): number | number[]',
-    'export function parameters(): Parameter[]', 'export interface Parameter'])
+  for (const s of [
+    'export class Simulation',
+    'export interface Metrics',
+    'metrics(): Metrics',
+    'export function columns(): string[]',
+    'setLaw(law: string): void',
+    'setObserver(observer: string): void',
+    'setOmegaO(omega_o: number | number[]): void',
+    'readonly samplingAdvice: string | undefined',
+    'setParameter(key: string, values: number | string | number[]): void',
+    'parameter(key: string): number | number[]',
+    'export function parameters(): Parameter[]',
+    'export interface Parameter',
+  ])
     assert.ok(dts.includes(s), `types lack ${s}`);
 });
 
@@ -52,7 +62,10 @@ test('the batch has the 79 columns of core, named by columns()', () => {
 
 for (const law of ['bnftsmc', 'bsmc']) {
   // `sampled` at 1 kHz with the paper's ESO, as before the discrete observer became the default.
-  for (const [m, ref, observer] of [['continuous', 'continuous', undefined], ['sampled', 'sampled-eso', 'eso']]) {
+  for (const [m, ref, observer] of [
+    ['continuous', 'continuous', undefined],
+    ['sampled', 'sampled-eso', 'eso'],
+  ]) {
     test(`60 s paper run, ${law}, ${ref}: metrics equal strato simulate --json bit for bit`, () => {
       const sim = new Simulation({ duration: 60, measurement: m, controller: { law, ...(observer && { observer }) } });
       assert.equal(sim.totalSteps, 60000);
@@ -108,7 +121,7 @@ test('plant_max_step: the plant stepped at 10 ms equals strato simulate with tha
   sim.free();
 });
 
-test('BNFTSMC at 5 Hz diverges: the run ends with core\'s reason (as the CLI, which exits 2), no NaN is returned', () => {
+test("BNFTSMC at 5 Hz diverges: the run ends with core's reason (as the CLI, which exits 2), no NaN is returned", () => {
   const sim = new Simulation({ measurement: 'sampled', dt: 0.2 });
   assert.match(sim.samplingAdvice, /sample time 0\.2 s is longer than 0\.1 s/);
   const batch = sim.run(1000);
@@ -117,8 +130,15 @@ test('BNFTSMC at 5 Hz diverges: the run ends with core\'s reason (as the CLI, wh
   assert.equal(batch.length, taken * 79, 'the samples before the refused step');
   assert.ok(batch.every(Number.isFinite), 'no NaN reaches a sample');
   let reason;
-  assert.throws(() => sim.run(10), (e) => ((reason = e.message), /^diverged: /.test(e.message)));
-  assert.throws(() => sim.advance(10), (e) => e.message === reason, 'the same step, the same refusal');
+  assert.throws(
+    () => sim.run(10),
+    (e) => ((reason = e.message), /^diverged: /.test(e.message)),
+  );
+  assert.throws(
+    () => sim.advance(10),
+    (e) => e.message === reason,
+    'the same step, the same refusal',
+  );
   assert.equal(sim.stepIndex, taken, 'a refused step changes nothing');
   assert.equal(cliText('bnftsmc-5hz.rc').trim(), '2');
   const cliErr = cliText('bnftsmc-5hz.stderr');
@@ -216,7 +236,7 @@ test('setters change the scenario and the metrics, and restart the run', () => {
   assert.deepEqual(sim.metrics(), base, 'back at the original scenario, the original metrics');
 });
 
-test('bad input throws an Error with core\'s message and leaves the simulation usable', () => {
+test("bad input throws an Error with core's message and leaves the simulation usable", () => {
   const throwsWith = (fn, ...parts) =>
     assert.throws(fn, (e) => e instanceof Error && parts.every((p) => e.message.includes(p)), parts.join(' / '));
   throwsWith(() => new Simulation({ controller: { k2: 2.5 } }), 'k2 = 2.5', 'allowed 1 < k2 < 2');
@@ -236,27 +256,48 @@ test('bad input throws an Error with core\'s message and leaves the simulation u
   throwsWith(() => sim.setMeasurement('often'), 'measurement', '`sampled`');
   throwsWith(() => sim.patch({ initial: { attitude: [0, 1.5707963, 0] } }), 'theta');
   // The observer keys: core's range check, or core's serde refusal, always naming the key.
-  for (const [w, shown] of [[0, '0'], [-1, '-1'], [NaN, 'NaN']]) {
+  for (const [w, shown] of [
+    [0, '0'],
+    [-1, '-1'],
+    [NaN, 'NaN'],
+  ]) {
     throwsWith(() => sim.setOmegaO(w), `invalid controller.omega_o[1] = ${shown}: allowed omega_o > 0 rad/s`);
-    throwsWith(() => sim.setOmegaO([20, 20, w, 20, 20, 20]), `invalid controller.omega_o[3] = ${shown}: allowed omega_o > 0 rad/s`);
+    throwsWith(
+      () => sim.setOmegaO([20, 20, w, 20, 20, 20]),
+      `invalid controller.omega_o[3] = ${shown}: allowed omega_o > 0 rad/s`,
+    );
     throwsWith(() => sim.setGains({ omega_o: w }), 'controller.omega_o', shown);
     throwsWith(() => new Simulation({ controller: { omega_o: w } }), 'controller.omega_o', shown);
   }
-  throwsWith(() => sim.patch('{"controller": {"omega_o": -1}}'), 'invalid controller.omega_o[1] = -1: allowed omega_o > 0 rad/s');
+  throwsWith(
+    () => sim.patch('{"controller": {"omega_o": -1}}'),
+    'invalid controller.omega_o[1] = -1: allowed omega_o > 0 rad/s',
+  );
   throwsWith(() => sim.setOmegaO([20, 20]), 'invalid controller.omega_o: expected one number or 6, got 2');
   throwsWith(() => sim.setOmegaO('fast'), 'invalid controller.omega_o: expected a number or an array of 6 numbers');
-  throwsWith(() => sim.patch({ controller: { omega_o: [1, 2, 3] } }), 'invalid controller.omega_o = [1,2,3]', 'expected a number or an array of six numbers');
+  throwsWith(
+    () => sim.patch({ controller: { omega_o: [1, 2, 3] } }),
+    'invalid controller.omega_o = [1,2,3]',
+    'expected a number or an array of six numbers',
+  );
   throwsWith(() => sim.setObserver('x'), 'invalid controller.observer = "x": allowed 1 (eso) or 2 (discrete)');
-  throwsWith(() => new Simulation({ controller: { observer: 'x' } }), 'invalid controller.observer = "x": unknown variant `x`, expected `eso` or `discrete`');
+  throwsWith(
+    () => new Simulation({ controller: { observer: 'x' } }),
+    'invalid controller.observer = "x": unknown variant `x`, expected `eso` or `discrete`',
+  );
   throwsWith(() => sim.patch({ controller: { observer: 3 } }), 'invalid controller.observer = 3');
   throwsWith(() => sim.patch({ plant_max_step: -1 }), 'plant_max_step = -1', 'plant_max_step >= 0');
   throwsWith(() => sim.patch({ plant_max_step: NaN }), 'invalid plant_max_step = NaN: allowed a finite number');
-  assert.deepEqual([sim.stepIndex, JSON.stringify(sim.scenario()), JSON.stringify(sim.metrics())], before, 'refusals change nothing');
+  assert.deepEqual(
+    [sim.stepIndex, JSON.stringify(sim.scenario()), JSON.stringify(sim.metrics())],
+    before,
+    'refusals change nothing',
+  );
   sim.advance(1e9);
   assert.ok(sim.finished, 'still runs after every refusal');
 });
 
-test('samplingAdvice is core\'s advice on the sample time for the observer of a sampled run', () => {
+test("samplingAdvice is core's advice on the sample time for the observer of a sampled run", () => {
   const sim = new Simulation({ measurement: 'sampled', dt: 1e-3, controller: { observer: 'eso' } });
   // The paper's gains at 1 kHz: h l dt = 0.5 > 0.1; they need dt <= 0.1 / (h l) = 0.2 ms.
   assert.match(sim.samplingAdvice, /sample time 0\.001 s is too long for the paper's ESO gains: h\*l\*T = 0\.5 > 0\.1/);
@@ -278,7 +319,7 @@ test('samplingAdvice is core\'s advice on the sample time for the observer of a 
   assert.equal(new Simulation().samplingAdvice, undefined);
 });
 
-test('referencePath samples core\'s helix over the duration', () => {
+test("referencePath samples core's helix over the duration", () => {
   const sim = new Simulation({ duration: 100 });
   const p = sim.referencePath(3);
   assert.equal(p.length, 9);
@@ -295,11 +336,13 @@ const inScenario = (sim, p) => sim.scenario()[p.section][p.key];
 /** A value core accepts, other than v (a code: another code). */
 const changed = (p, v) => (p.kind === 'code' ? p.codes.find((c) => c.code !== v).code : v === 0 ? 0.5 : v * 1.01);
 
-test('parameters() lists every key of the scenario\'s controller and model sections, with units, meaning, range and codes', () => {
+test("parameters() lists every key of the scenario's controller and model sections, with units, meaning, range and codes", () => {
   // The scenario object is core's serde: an independent list of the same keys.
   const s = new Simulation().scenario();
   for (const section of ['controller', 'model']) {
-    const listed = PARAMS.filter((p) => p.section === section).map((p) => p.key).sort();
+    const listed = PARAMS.filter((p) => p.section === section)
+      .map((p) => p.key)
+      .sort();
     assert.deepEqual(listed, Object.keys(s[section]).sort(), section);
   }
   assert.equal(new Set(PARAMS.map((p) => p.key)).size, PARAMS.length, 'a key names one entry');
@@ -309,10 +352,14 @@ test('parameters() lists every key of the scenario\'s controller and model secti
     assert.ok(p.description.length > 0 && p.allowed.length > 0, p.key);
     assert.ok(['fixed', 'tunable'].includes(p.variability), p.key);
     assert.equal(p.kind === 'code', Array.isArray(p.codes), p.key);
-    if (p.kind === 'code') for (const c of p.codes) assert.ok(Number.isInteger(c.code) && /^[a-z]+$/.test(c.name), `${p.key} ${c.name}`);
+    if (p.kind === 'code')
+      for (const c of p.codes) assert.ok(Number.isInteger(c.code) && /^[a-z]+$/.test(c.name), `${p.key} ${c.name}`);
   }
   const byKey = Object.fromEntries(PARAMS.map((p) => [p.key, p]));
-  assert.deepEqual(byKey.law.codes, [{ code: 1, name: 'bnftsmc' }, { code: 2, name: 'bsmc' }]);
+  assert.deepEqual(byKey.law.codes, [
+    { code: 1, name: 'bnftsmc' },
+    { code: 2, name: 'bsmc' },
+  ]);
   assert.deepEqual(byKey.observer.codes.map((c) => c.name).sort(), ['discrete', 'eso']);
   assert.deepEqual(byKey.omega_o.units, Array(6).fill('rad/s'));
   assert.equal(byKey.Jx.section, 'model');
@@ -333,7 +380,8 @@ test('every parameter and channel is set and read back by key, and the scenario 
       assert.equal(sim.stepIndex, 0, `${channelName(p, i)}: restarted`);
       assert.deepEqual(sim.parameter(p.key), p.channels === 1 ? values[0] : values, channelName(p, i));
       const shown = inScenario(sim, p);
-      const expect = p.kind === 'code' ? p.codes.find((c) => c.code === values[0]).name : p.channels === 1 ? values[0] : values;
+      const expect =
+        p.kind === 'code' ? p.codes.find((c) => c.code === values[0]).name : p.channels === 1 ? values[0] : values;
       assert.deepEqual(shown, expect, `${channelName(p, i)} in the scenario`);
       sim.setParameter(p.key, now);
       assert.equal(JSON.stringify(sim.scenario()), original, `${p.key} set back`);
@@ -349,7 +397,11 @@ test('every parameter and channel is set and read back by key, and the scenario 
       sim.setParameter(p.key, now);
     } else if (p.channels === 6) {
       sim.setParameter(p.key, changed(p, channels[0]));
-      assert.deepEqual(sim.parameter(p.key), Array(6).fill(changed(p, channels[0])), `${p.key}: one number sets all six`);
+      assert.deepEqual(
+        sim.parameter(p.key),
+        Array(6).fill(changed(p, channels[0])),
+        `${p.key}: one number sets all six`,
+      );
       sim.setParameter(p.key, now);
     }
   }
@@ -374,7 +426,7 @@ test('a parameter set by key changes the run as the same scenario key does', () 
   assert.notDeepEqual(a.metrics(), new Simulation({ duration: 5 }).metrics());
 });
 
-test('an unknown key is refused naming it; bad values are refused in core\'s words; nothing changes', () => {
+test("an unknown key is refused naming it; bad values are refused in core's words; nothing changes", () => {
   const sim = new Simulation({ duration: 1 });
   sim.advance(11);
   const before = () => [sim.stepIndex, JSON.stringify(sim.scenario())];
@@ -384,9 +436,18 @@ test('an unknown key is refused naming it; bad values are refused in core\'s wor
     assert.deepEqual(before(), state, `${want}: nothing changed`);
   };
   const unknown = /^unknown parameter `kk`, expected one of `law`, `observer`, .*`omega_o`.*`Cnr`$/;
-  assert.throws(() => sim.setParameter('kk', 1), (e) => unknown.test(e.message));
-  assert.throws(() => sim.parameter('kk'), (e) => unknown.test(e.message));
-  assert.throws(() => sim.setParameter('controller.k2', 1.1), (e) => e.message.startsWith('unknown parameter `controller.k2`'));
+  assert.throws(
+    () => sim.setParameter('kk', 1),
+    (e) => unknown.test(e.message),
+  );
+  assert.throws(
+    () => sim.parameter('kk'),
+    (e) => unknown.test(e.message),
+  );
+  assert.throws(
+    () => sim.setParameter('controller.k2', 1.1),
+    (e) => e.message.startsWith('unknown parameter `controller.k2`'),
+  );
   assert.deepEqual(before(), state);
   const u_max = sim.parameter('u_max');
   for (const p of PARAMS) {
@@ -394,26 +455,43 @@ test('an unknown key is refused naming it; bad values are refused in core\'s wor
       for (const bad of [NaN, 1.5, 0, 99])
         refused(() => sim.setParameter(p.key, bad), `invalid ${p.section}.${p.key} = ${bad}: allowed ${p.allowed}`);
       refused(() => sim.setParameter(p.key, 'x'), `invalid ${p.section}.${p.key} = "x": allowed ${p.allowed}`);
-      refused(() => sim.setParameter(p.key, [p.codes[0].code, p.codes[0].code]), `invalid ${p.section}.${p.key}: expected one code, got 2`);
+      refused(
+        () => sim.setParameter(p.key, [p.codes[0].code, p.codes[0].code]),
+        `invalid ${p.section}.${p.key}: expected one code, got 2`,
+      );
       continue;
     }
     const now = sim.parameter(p.key);
-    refused(() => sim.setParameter(p.key, 'fast'), `invalid ${p.section}.${p.key}: expected ${p.channels === 1 ? 'a number' : 'a number or an array of 6 numbers'}`);
-    refused(() => sim.setParameter(p.key, {}), `invalid ${p.section}.${p.key}: expected ${p.channels === 1 ? 'a number' : 'a number or an array of 6 numbers'}`);
-    if (p.channels === 6) refused(() => sim.setParameter(p.key, [1, 2]), `invalid ${p.section}.${p.key}: expected one number or 6, got 2`);
+    refused(
+      () => sim.setParameter(p.key, 'fast'),
+      `invalid ${p.section}.${p.key}: expected ${p.channels === 1 ? 'a number' : 'a number or an array of 6 numbers'}`,
+    );
+    refused(
+      () => sim.setParameter(p.key, {}),
+      `invalid ${p.section}.${p.key}: expected ${p.channels === 1 ? 'a number' : 'a number or an array of 6 numbers'}`,
+    );
+    if (p.channels === 6)
+      refused(() => sim.setParameter(p.key, [1, 2]), `invalid ${p.section}.${p.key}: expected one number or 6, got 2`);
     for (let i = 0; i < p.channels; i++) {
       const values = p.channels === 1 ? NaN : now.map((v, j) => (j === i ? NaN : v));
       // A bad u_min breaks the pair u_min < u_max, which core checks at u_max first (its table's order).
-      const want = p.key === 'u_min'
-        ? `invalid controller.u_max[${i + 1}] = ${u_max[i]}: allowed ${PARAMS.find((q) => q.key === 'u_max').allowed}`
-        : `invalid ${p.section}.${channelName(p, i)} = NaN: allowed ${p.allowed}`;
+      const want =
+        p.key === 'u_min'
+          ? `invalid controller.u_max[${i + 1}] = ${u_max[i]}: allowed ${PARAMS.find((q) => q.key === 'u_max').allowed}`
+          : `invalid ${p.section}.${channelName(p, i)} = NaN: allowed ${p.allowed}`;
       refused(() => sim.setParameter(p.key, values), want);
     }
   }
   // Ranges, in core's words.
   refused(() => sim.setParameter('k2', 2.5), 'invalid controller.k2 = 2.5: allowed 1 < k2 < 2');
-  refused(() => sim.setParameter('omega_o', [20, 20, 20, -1, 20, 20]), 'invalid controller.omega_o[4] = -1: allowed omega_o > 0 rad/s (and finite)');
-  refused(() => sim.setParameter('omega_o', [20, 20, 'x', 20, 20, 20]), 'invalid controller.omega_o[3] = NaN: allowed omega_o > 0 rad/s (and finite)');
+  refused(
+    () => sim.setParameter('omega_o', [20, 20, 20, -1, 20, 20]),
+    'invalid controller.omega_o[4] = -1: allowed omega_o > 0 rad/s (and finite)',
+  );
+  refused(
+    () => sim.setParameter('omega_o', [20, 20, 'x', 20, 20, 20]),
+    'invalid controller.omega_o[3] = NaN: allowed omega_o > 0 rad/s (and finite)',
+  );
   refused(() => sim.setParameter('Jx', -1), 'invalid model.Jx = -1: allowed Jx > 0');
   refused(() => sim.setParameter('h', 5), 'invalid controller.h = 5: allowed h > l');
   sim.advance(1e9);

@@ -1,20 +1,18 @@
 // Playwright test of the demo page in Debian's Chromium (playwright-core, fresh profile), served
-// over http by python's http.server on a free port: the page loads without console errors in its
-// default state (sampled at 100 Hz, discrete observer), which tracks; the metrics it shows equal
-// `strato simulate --json` for both laws (continuous, the paper's ESO at 1 kHz, 200 Hz and 100 Hz,
-// the discrete observer at 100 Hz); with the paper's ESO at 100 Hz it shows the airship lost; a
-// diverged run (5 Hz) ends with core's reason on the page and no NaN in the plots; the controls
-// change the metrics, the plots and the 3-D view get data, bad input is shown as core's message,
-// the parameter controls are labelled, explained and filled from core's parameter table, and
-// screenshots are saved.
+// over http by python's http.server on a free port, driven through the test hook page-hooks.js
+// (injected by demo-page.mjs; the page ships none): the page opens running, without console errors,
+// in its default state (sampled at 100 Hz, discrete observer), which tracks; the metrics it shows
+// equal `strato simulate --json` for both laws (continuous, the paper's ESO at 1 kHz, 200 Hz and
+// 100 Hz, the discrete observer at 100 Hz); with the paper's ESO at 100 Hz it shows the airship
+// lost; a diverged run (5 Hz) ends with core's reason on the page and no NaN in the plots; the
+// controls change the metrics, the plots and the 3-D view get data, bad input is shown as core's
+// message, the parameter controls are labelled, explained and filled from core's parameter table;
+// from 360 to 2560 px wide nothing overlaps and nothing scrolls sideways; screenshots are saved.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import os from 'node:os';
-import net from 'node:net';
 import path from 'node:path';
-import { spawn } from 'node:child_process';
-import { chromium } from 'playwright-core';
+import { serve, launch, routeHooks, installHooks } from './demo-page.mjs';
 
 const root = process.env.STRATO_ROOT ?? path.resolve(import.meta.dirname, '../..');
 const out = process.env.STRATO_WASM_TEST_OUT ?? path.join(root, 'target/wasm-test');
@@ -26,32 +24,10 @@ const PARAMS = Object.fromEntries(wasm.parameters().map((p) => [p.key, p]));
 const cli = (law, m) => JSON.parse(fs.readFileSync(path.join(out, `cli-${law}-${m}.json`), 'utf8'));
 const LAWS = ['bnftsmc', 'bsmc'];
 const SHOWN = ['iae_pos', 'iae_att', 'itae_pos', 'itae_att', 'ise_force', 'ise_torque', 'settle_1m', 'settle_0p1m'];
+const VIEWPORT = { width: 1300, height: 1000 };
 
 let server, context, page;
 const problems = []; // console errors and uncaught page errors, over the whole session
-
-async function freePort() {
-  return new Promise((resolve, reject) => {
-    const s = net.createServer();
-    s.once('error', reject);
-    s.listen(0, '127.0.0.1', () => {
-      const { port } = s.address();
-      s.close(() => resolve(port));
-    });
-  });
-}
-
-async function waitForServer(port) {
-  for (let i = 0; i < 100; i++) {
-    const ok = await new Promise((resolve) => {
-      const c = net.connect(port, '127.0.0.1', () => (c.end(), resolve(true)));
-      c.on('error', () => resolve(false));
-    });
-    if (ok) return;
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`http.server on ${port} did not start`);
-}
 
 const positionError = (m) => Math.hypot(m.final_error[0], m.final_error[1], m.final_error[2]);
 const verdict = async (law) => page.getAttribute(`#m-${law}-verdict`, 'data-state');
@@ -81,31 +57,37 @@ function assertClose(actual, expected, what) {
 }
 
 before(async () => {
-  const port = await freePort();
-  server = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1'], {
-    cwd: path.join(root, 'wasm/www'),
-    stdio: 'ignore',
-  });
-  await waitForServer(port);
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'strato-chromium-'));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    headless: true,
-    viewport: { width: 1300, height: 1000 },
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync'],
-  });
+  server = await serve(path.join(root, 'wasm/www'));
+  context = await launch(VIEWPORT);
   page = context.pages()[0] ?? (await context.newPage());
   page.on('console', (msg) => msg.type() === 'error' && problems.push(`console: ${msg.text()}`));
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(`http://127.0.0.1:${port}/index.html`);
-  await page.waitForFunction(() => window.strato?.ready === true, null, { timeout: 60_000 });
+  await routeHooks(page, server.url);
+  await page.goto(`${server.url}index.html`);
+  await installHooks(page);
 });
 
 after(async () => {
   await context?.close();
-  server?.kill();
+  server?.close();
+});
+
+test('the page opens running: the time advances, Pause is offered and the table fills', async () => {
+  // Nothing was clicked: the run started on load, at the default 100x.
+  await page.waitForFunction(
+    () => {
+      const m = /^t = ([\d.]+) \/ 200 s · running/.exec(document.querySelector('#status').textContent);
+      return m && Number(m[1]) > 1;
+    },
+    null,
+    { timeout: 30_000 },
+  );
+  assert.equal((await page.textContent('#play')).trim(), 'Pause');
+  for (const law of LAWS) {
+    const iae = Number(await page.textContent(`#m-${law}-iae_pos`));
+    assert.ok(iae > 0, `${law}: IAE so far ${iae}`);
+  }
 });
 
 test('the page loads with no console errors, sampled at 100 Hz with the discrete observer', async () => {
@@ -114,20 +96,25 @@ test('the page loads with no console errors, sampled at 100 Hz with the discrete
   assert.equal(await page.inputValue('#measurement'), 'sampled');
   assert.equal(await page.inputValue('#rate'), '100');
   assert.equal(await page.inputValue('#observer'), 'discrete');
-  assert.equal(await page.inputValue('#omega-o'), '20', 'core\'s default bandwidth');
+  assert.equal(await page.inputValue('#omega-o'), '20', "core's default bandwidth");
   for (const id of ['#rate', '#observer', '#omega-o']) assert.equal(await page.isDisabled(id), false, id);
   assert.equal((await page.textContent('#observer-note')).trim(), '', 'core has no advice for this observer at 100 Hz');
 });
 
-test('the parameter controls take their labels, units, tooltips, options and values from core\'s table', async () => {
-  const controls = await page.$$eval('[data-parameter]', (els) => els.map((el) => ({
-    key: el.dataset.parameter,
-    label: el.closest('label').firstChild.textContent.trim(),
-    title: el.closest('label').title,
-    value: el.value,
-    options: el.tagName === 'SELECT' ? [...el.options].map((o) => o.value) : null,
-  })));
-  assert.deepEqual(controls.map((c) => c.key), ['observer', 'omega_o', 'k1', 'k2', 'l', 'h']);
+test("the parameter controls take their labels, units, tooltips, options and values from core's table", async () => {
+  const controls = await page.$$eval('[data-parameter]', (els) =>
+    els.map((el) => ({
+      key: el.dataset.parameter,
+      label: el.closest('label').firstChild.textContent.trim(),
+      title: el.closest('label').title,
+      value: el.value,
+      options: el.tagName === 'SELECT' ? [...el.options].map((o) => o.value) : null,
+    })),
+  );
+  assert.deepEqual(
+    controls.map((c) => c.key),
+    ['observer', 'omega_o', 'k1', 'k2', 'l', 'h'],
+  );
   const defaults = new wasm.Simulation();
   for (const c of controls) {
     const p = PARAMS[c.key];
@@ -136,24 +123,31 @@ test('the parameter controls take their labels, units, tooltips, options and val
     assert.equal(c.label, units.length ? `${p.key} [${units.join(', ')}]` : p.key);
     const value = defaults.parameter(p.key);
     if (p.kind === 'code') {
-      assert.deepEqual(c.options, p.codes.map((x) => x.name), `${c.key}: the code table's names`);
+      assert.deepEqual(
+        c.options,
+        p.codes.map((x) => x.name),
+        `${c.key}: the code table's names`,
+      );
       assert.equal(c.value, p.codes.find((x) => x.code === value).name, `${c.key}: core's default`);
     } else {
       assert.equal(Number(c.value), Array.isArray(value) ? value[0] : value, `${c.key}: core's default`);
     }
   }
   defaults.free();
-  assert.equal(await page.getAttribute('#omega-o', 'min'), null, 'the range is core\'s, in the tooltip');
+  assert.equal(await page.getAttribute('#omega-o', 'min'), null, "the range is core's, in the tooltip");
   // The laws run side by side are the law codes of the table.
   const laws = PARAMS.law.codes.map((c) => c.name);
   assert.deepEqual(laws, LAWS);
   assert.deepEqual(await page.$$eval('#law option', (os) => os.map((o) => o.value)), laws);
-  assert.deepEqual(await page.$$eval('#metrics-table thead th', (ths) => ths.slice(1).map((t) => t.textContent)), laws.map((l) => l.toUpperCase()));
+  assert.deepEqual(
+    await page.$$eval('#metrics-table thead th', (ths) => ths.slice(1).map((t) => t.textContent)),
+    laws.map((l) => l.toUpperCase()),
+  );
   assert.deepEqual(await page.$$eval('#legend span', (ss) => ss.slice(1).map((x) => x.className)), laws);
   assert.deepEqual(Object.keys(await page.evaluate(() => window.strato.errors())), laws);
 });
 
-test('the default page state (200 s, 100 Hz, discrete observer) tracks, with the CLI\'s metrics', async () => {
+test("the default page state (200 s, 100 Hz, discrete observer) tracks, with the CLI's metrics", async () => {
   const t0 = Date.now();
   const returned = await page.evaluate(() => window.strato.runToEnd());
   console.log(`default state: both laws, 200 s simulated in ${((Date.now() - t0) / 1000).toFixed(2)} s wall`);
@@ -173,10 +167,10 @@ test('the default page state (200 s, 100 Hz, discrete observer) tracks, with the
   assert.deepEqual(await page.evaluate(() => window.strato.errors()), { bnftsmc: null, bsmc: null });
 });
 
-for (const [m, ref, patch] of [
-  ['continuous', 'continuous', CONTINUOUS],
+for (const [ref, patch] of [
+  ['continuous', CONTINUOUS],
   // 1 kHz with the paper's ESO, as the sampled page ran before the discrete observer.
-  ['sampled', 'sampled-eso', { measurement: 'sampled', dt: 1e-3, controller: { observer: 'eso' } }],
+  ['sampled-eso', { measurement: 'sampled', dt: 1e-3, controller: { observer: 'eso' } }],
 ]) {
   test(`60 s paper run (${ref}): the page shows the CLI's metrics for both laws`, async () => {
     const t0 = Date.now();
@@ -206,18 +200,162 @@ test('the plots and the 3-D trajectory have the data of the run', async () => {
       let n = 0;
       for (let i = 3; i < d.length; i += 4) if (d[i] > 0) n++;
       return n;
-    }));
+    }),
+  );
   assert.equal(inked.length, 8);
   for (const n of inked) assert.ok(n > 1000, `a panel has only ${n} painted pixels`);
   // "Plots show" switches the plotted law without changing the run.
-  const before = await page.evaluate(() => window.strato.plotLast());
+  const shownBefore = await page.evaluate(() => window.strato.plotLast());
   await page.selectOption('#law', 'bsmc');
   const afterSwitch = await page.evaluate(() => window.strato.plotLast());
-  assert.notEqual(afterSwitch['forces'], before['forces']);
+  assert.notEqual(afterSwitch['forces'], shownBefore['forces']);
   await page.selectOption('#law', 'bnftsmc');
   fs.mkdirSync(out, { recursive: true });
   await page.screenshot({ path: path.join(out, 'demo.png'), fullPage: true });
   assert.ok(fs.statSync(path.join(out, 'demo.png')).size > 20_000);
+});
+
+/** Boxes of what must not overlap, and what must hold inside each plot panel, measured in the page. */
+function measureLayout() {
+  const box = (el) => {
+    const r = el.getBoundingClientRect();
+    return { left: r.left, right: r.right, top: r.top, bottom: r.bottom, width: r.width, height: r.height };
+  };
+  const named = (sel) => [...document.querySelectorAll(sel)].map((el) => ({ name: el.id || sel, ...box(el) }));
+  const panels = [...document.querySelectorAll('#plots .panel')].map((p) => ({
+    name: p.id,
+    panel: box(p),
+    root: box(p.querySelector('.uplot')),
+    title: box(p.querySelector('.u-title')),
+    plot: box(p.querySelector('.u-wrap')),
+    legend: box(p.querySelector('.u-legend')),
+    canvasWidth: p.querySelector('.u-wrap canvas').getBoundingClientRect().width,
+  }));
+  const tableBox = document.querySelector('.table-box');
+  const view = document.querySelector('#trajectory');
+  return {
+    innerWidth: window.innerWidth,
+    scrollWidth: document.scrollingElement.scrollWidth,
+    sections: named('main > section'),
+    fieldsets: [...document.querySelectorAll('#controls fieldset')].map((f) => ({
+      name: f.querySelector('legend').textContent,
+      ...box(f),
+    })),
+    panels,
+    table: { scrollWidth: tableBox.scrollWidth, clientWidth: tableBox.clientWidth },
+    view: { box: box(view), canvas: box(view.querySelector('canvas')) },
+  };
+}
+
+const overlap = (a, b) =>
+  Math.min(a.right, b.right) - Math.max(a.left, b.left) > 0.5 &&
+  Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top) > 0.5;
+const inside = (inner, outer) =>
+  inner.left >= outer.left - 0.5 &&
+  inner.right <= outer.right + 0.5 &&
+  inner.top >= outer.top - 0.5 &&
+  inner.bottom <= outer.bottom + 0.5;
+
+function assertDisjoint(boxes, what) {
+  for (let i = 0; i < boxes.length; i++)
+    for (let j = i + 1; j < boxes.length; j++)
+      assert.ok(
+        !overlap(boxes[i], boxes[j]),
+        `${what}: ${boxes[i].name} and ${boxes[j].name} overlap: ${JSON.stringify([boxes[i], boxes[j]])}`,
+      );
+}
+
+function assertLayout(m, width) {
+  const at = `at ${width} px`;
+  assert.equal(m.innerWidth, width);
+  assert.ok(m.scrollWidth <= m.innerWidth, `${at}: the page is ${m.scrollWidth} px wide (horizontal scrolling)`);
+  assertDisjoint(m.sections, `${at}, sections`);
+  assertDisjoint(m.fieldsets, `${at}, control groups`);
+  assertDisjoint(
+    m.panels.map((p) => ({ name: p.name, ...p.panel })),
+    `${at}, plot panels`,
+  );
+  for (const b of [...m.sections, ...m.fieldsets, ...m.panels.map((p) => ({ name: p.name, ...p.panel }))])
+    assert.ok(
+      b.left >= -0.5 && b.right <= m.innerWidth + 0.5,
+      `${at}: ${b.name} runs off the screen (${b.left}..${b.right})`,
+    );
+  assert.equal(m.panels.length, 8);
+  for (const p of m.panels) {
+    // The plot is sized from its panel, and its title, plotting area (axes included) and legend
+    // stay inside the panel without running into each other.
+    assert.ok(
+      Math.abs(p.canvasWidth - p.panel.width) <= 1,
+      `${at}: ${p.name} plot ${p.canvasWidth} px in a ${p.panel.width} px panel`,
+    );
+    for (const part of ['root', 'title', 'plot', 'legend'])
+      assert.ok(inside(p[part], p.panel), `${at}: ${p.name} ${part} outside its panel`);
+    assert.ok(
+      !overlap(p.title, p.plot) && !overlap(p.legend, p.plot) && !overlap(p.title, p.legend),
+      `${at}: ${p.name} title, axes or legend overlap`,
+    );
+    assert.ok(p.panel.width >= 300, `${at}: ${p.name} is only ${p.panel.width} px wide`);
+  }
+  assert.ok(
+    m.table.scrollWidth <= m.table.clientWidth,
+    `${at}: the metrics table needs ${m.table.scrollWidth} px in ${m.table.clientWidth}`,
+  );
+  assert.ok(
+    Math.abs(m.view.canvas.width - m.view.box.width) <= 1 && inside(m.view.canvas, m.view.box),
+    `${at}: the 3-D view's canvas does not fit its box`,
+  );
+}
+
+/** Resizes the window and waits until every plot and the 3-D view have followed it. */
+async function resizeTo(width, height = 900) {
+  await page.setViewportSize({ width, height });
+  await page.waitForFunction(
+    () => {
+      const fits = (p) =>
+        Math.abs(p.querySelector('.u-wrap canvas').getBoundingClientRect().width - p.getBoundingClientRect().width) <=
+        1;
+      const view = document.querySelector('#trajectory');
+      const canvas = view.querySelector('canvas').getBoundingClientRect().width;
+      return (
+        [...document.querySelectorAll('#plots .panel')].every(fits) &&
+        Math.abs(canvas - view.getBoundingClientRect().width) <= 1
+      );
+    },
+    null,
+    { timeout: 10_000 },
+  );
+}
+
+test('the layout: no horizontal scrolling and nothing overlaps from 360 to 2560 px; plots follow the window', async () => {
+  const pointsBefore = await page.evaluate(() => window.strato.plotPoints());
+  for (const width of [360, 390, 1280, 1500, 1920, 2560, 390]) {
+    await resizeTo(width);
+    const m = await page.evaluate(measureLayout);
+    assertLayout(m, width);
+    // A "Sensors" group (a select of four classes and a switch, as issue 17 plans) fits too.
+    await page.evaluate(() => {
+      const f = document.createElement('fieldset');
+      f.id = 'probe-sensors';
+      f.innerHTML =
+        '<legend>Sensors</legend><label>Sensor <select><option>none</option><option>RTK</option><option>SBAS</option>' +
+        '<option>GPS with AHRS</option></select></label><label><input type="checkbox"> declared noise sets the observer</label>';
+      document.querySelector('#controls .note').before(f);
+    });
+    assertLayout(await page.evaluate(measureLayout), width);
+    await page.evaluate(() => document.getElementById('probe-sensors').remove());
+    if ([390, 1280, 1920].includes(width))
+      await page.screenshot({ path: path.join(out, `layout-${width}.png`), fullPage: true });
+  }
+  // The measured layouts differ: one column of plots on the phone, four on the wide screen.
+  await resizeTo(390);
+  const phone = await page.evaluate(measureLayout);
+  await resizeTo(1920);
+  const wide = await page.evaluate(measureLayout);
+  const columns = (m) => new Set(m.panels.map((p) => Math.round(p.panel.left))).size;
+  assert.deepEqual([columns(phone), columns(wide)], [1, 4]);
+  await resizeTo(VIEWPORT.width, VIEWPORT.height);
+  assert.deepEqual(await page.evaluate(() => window.strato.plotPoints()), pointsBefore, 'resizing keeps the data');
+  for (const w of [390, 1280, 1920]) assert.ok(fs.statSync(path.join(out, `layout-${w}.png`)).size > 20_000);
 });
 
 test('changing the disturbance scale in the controls changes the metrics', async () => {
@@ -226,7 +364,7 @@ test('changing the disturbance scale in the controls changes the metrics', async
   await page.dispatchEvent('#dist-scale', 'change');
   const m = await page.evaluate((p) => window.strato.runToEnd(p), { duration: 60, ...CONTINUOUS });
   for (const law of LAWS) {
-    assert.equal((await page.evaluate((l) => window.strato.scenario(l).disturbance.scale, law)), 3);
+    assert.equal(await page.evaluate((l) => window.strato.scenario(l).disturbance.scale, law), 3);
     assert.notEqual(m[law].iae_pos, base[law].iae_pos, law);
     assert.notEqual((await shownMetrics(law)).iae_pos, base[law].iae_pos, `${law}: the table follows`);
   }
@@ -234,7 +372,7 @@ test('changing the disturbance scale in the controls changes the metrics', async
   await page.dispatchEvent('#dist-scale', 'change');
 });
 
-test('a refused value is shown with core\'s message and the run goes on', async () => {
+test("a refused value is shown with core's message and the run goes on", async () => {
   await page.fill('#k2', '2.5');
   await page.dispatchEvent('#k2', 'change');
   const msg = await page.textContent('#error');
@@ -245,30 +383,38 @@ test('a refused value is shown with core\'s message and the run goes on', async 
   const m = await page.evaluate((p) => window.strato.runToEnd(p), { duration: 60, ...CONTINUOUS });
   assert.deepEqual(m.bnftsmc, cli('bnftsmc', 'continuous'), 'back to the paper run');
   // The observer's bandwidth: 0, -1 and an empty field (NaN) are refused with the key named.
-  for (const [typed, shown] of [['0', '0'], ['-1', '-1'], ['', 'NaN']]) {
+  for (const [typed, shown] of [
+    ['0', '0'],
+    ['-1', '-1'],
+    ['', 'NaN'],
+  ]) {
     await page.fill('#omega-o', typed);
     await page.dispatchEvent('#omega-o', 'change');
-    const msg = await page.textContent('#error');
+    const refused = await page.textContent('#error');
     // A number reaches core's range check; an empty field (NaN) is refused before JSON drops it.
-    const want = shown === 'NaN' ? 'invalid controller.omega_o = NaN: allowed a finite number'
-      : `invalid controller.omega_o[1] = ${shown}: allowed omega_o > 0 rad/s`;
-    assert.ok(msg.includes(want), `${msg} should include ${want}`);
+    const want =
+      shown === 'NaN'
+        ? 'invalid controller.omega_o = NaN: allowed a finite number'
+        : `invalid controller.omega_o[1] = ${shown}: allowed omega_o > 0 rad/s`;
+    assert.ok(refused.includes(want), `${refused} should include ${want}`);
   }
   await page.fill('#omega-o', '20');
   await page.dispatchEvent('#omega-o', 'change');
   assert.equal((await page.textContent('#error')).trim(), '');
 });
 
-test('the paper\'s ESO sampled at 200 Hz: the page reproduces the CLI and shows core\'s advice', async () => {
+test("the paper's ESO sampled at 200 Hz: the page reproduces the CLI and shows core's advice", async () => {
   // From here on the controls decide everything but the duration.
   await page.evaluate(() => window.strato.override({ duration: 60 }));
   await page.selectOption('#measurement', 'sampled');
   assert.equal(await page.isDisabled('#rate'), false, 'the rate control is enabled for sampled mode');
   await page.selectOption('#observer', 'eso');
-  assert.equal(await page.isDisabled('#omega-o'), true, 'omega_o is the discrete observer\'s');
+  assert.equal(await page.isDisabled('#omega-o'), true, "omega_o is the discrete observer's");
   await page.selectOption('#rate', '200');
-  assert.match(await page.textContent('#observer-note'),
-    /^sample time 0\.005 s is too long for the paper's ESO gains: h\*l\*T = 2\.5 > 0\.1.*or use observer = discrete$/);
+  assert.match(
+    await page.textContent('#observer-note'),
+    /^sample time 0\.005 s is too long for the paper's ESO gains: h\*l\*T = 2\.5 > 0\.1.*or use observer = discrete$/,
+  );
   const m = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
   for (const law of LAWS) {
     const scenario = await page.evaluate((l) => window.strato.scenario(l), law);
@@ -285,26 +431,33 @@ test('the paper\'s ESO sampled at 200 Hz: the page reproduces the CLI and shows 
   await page.selectOption('#observer', 'discrete');
 });
 
-test('switching to the paper\'s ESO at 100 Hz: the page shows the airship lost, and core\'s advice', async () => {
+test("switching to the paper's ESO at 100 Hz: the page shows the airship lost, and core's advice", async () => {
   assert.equal((await page.textContent('#observer-note')).trim(), '', 'the discrete observer at 100 Hz: no advice');
   await page.selectOption('#observer', 'eso');
   assert.match(await page.textContent('#observer-note'), /h\*l\*T = 5 > 0\.1.*or use observer = discrete$/);
   const m = await page.evaluate(() => window.strato.runToEnd());
   assert.match(await page.textContent('#status'), /t = 200\.00 \/ 200 s · finished/);
-  assert.deepEqual(await page.evaluate(() => window.strato.errors()), { bnftsmc: null, bsmc: null }, 'lost, not diverged');
+  assert.deepEqual(
+    await page.evaluate(() => window.strato.errors()),
+    { bnftsmc: null, bsmc: null },
+    'lost, not diverged',
+  );
   for (const law of LAWS) {
     assert.deepEqual(m[law], cli(law, 'eso-100hz-200s'), `${law}: bit for bit`);
     // Measured: 17.8 m (BNFTSMC) and 15.1 m (BSMC) at 200 s, after peaks of 48 m and 15 m.
     assert.ok(positionError(m[law]) > 10, `${law}: final |zeta_e| = ${positionError(m[law])} m`);
     assert.equal(await verdict(law), 'lost');
-    assert.match(await page.textContent(`#m-${law}-verdict`), /^airship lost: \|e_ζ\| reached \d+(\.\d+)? m after 60 s/);
+    assert.match(
+      await page.textContent(`#m-${law}-verdict`),
+      /^airship lost: \|e_ζ\| reached \d+(\.\d+)? m after 60 s/,
+    );
   }
   await page.screenshot({ path: path.join(out, 'demo-eso-100hz.png'), fullPage: true });
   await page.selectOption('#observer', 'discrete');
   assert.equal((await page.textContent('#observer-note')).trim(), '');
 });
 
-test('BNFTSMC at 5 Hz diverges: the page stops it with core\'s reason, BSMC goes on, no NaN is plotted', async () => {
+test("BNFTSMC at 5 Hz diverges: the page stops it with core's reason, BSMC goes on, no NaN is plotted", async () => {
   await page.selectOption('#rate', '5');
   assert.match(await page.textContent('#observer-note'), /^sample time 0\.2 s is longer than 0\.1 s/);
   const m = await page.evaluate(() => window.strato.runToEnd());

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Tests of the wasm package and the demo page, from a fresh machine:
-#  - installs Chromium (apt) and playwright-core (npm ci, tests/wasm/package-lock.json),
+#  - installs Chromium (apt) and playwright-core, eslint and prettier (npm ci,
+#    tests/wasm/package-lock.json), and lints and format-checks the page and these tests,
 #  - builds the package and the page (wasm/build.sh) and the CLI (release),
 #  - writes the CLI's metrics for both laws as the reference: 60 s continuous and sampled (the
 #    paper's ESO at 1 kHz and 200 Hz), and the 200 s paper scenario sampled at 100 Hz (discrete
 #    observer and the paper's ESO) and 1 kHz (the paper's ESO),
 #  - runs the node test of the package and the Playwright test of the page (node:test).
-# Outputs (reference JSON, screenshot) go to target/wasm-test/.
+# Outputs (reference JSON, screenshots) go to target/wasm-test/.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -19,6 +20,12 @@ command -v npm >/dev/null || tests/setup/apt.sh nodejs npm
 if [ ! -f tests/wasm/node_modules/.package-lock.json ] || [ tests/wasm/package-lock.json -nt tests/wasm/node_modules/.package-lock.json ]; then
   (cd tests/wasm && npm ci --no-audit --no-fund --loglevel=error)
 fi
+# Lint and format of the page and its tests first: they need no build (configurations and the
+# pinned eslint and prettier in tests/wasm).
+echo "[wasm] eslint, prettier --check (wasm/www, tests/wasm)"
+tests/wasm/node_modules/.bin/eslint -c tests/wasm/eslint.config.mjs wasm/www tests/wasm
+tests/wasm/node_modules/.bin/prettier --config tests/wasm/.prettierrc.json --check \
+  wasm/www/*.js wasm/www/*.css wasm/www/*.html tests/wasm/*.mjs tests/wasm/*.js
 ./wasm/build.sh
 cargo build --release -p strato-cli
 

@@ -47,7 +47,16 @@ function advance(msg) {
     at += p.length;
   }
   self.postMessage(
-    { type: 'batch', gen, batch, time: sim.time, stepIndex: sim.stepIndex, finished: sim.finished, metrics: sim.metrics(), error },
+    {
+      type: 'batch',
+      gen,
+      batch,
+      time: sim.time,
+      stepIndex: sim.stepIndex,
+      finished: sim.finished,
+      metrics: sim.metrics(),
+      error,
+    },
     [batch.buffer],
   );
 }

@@ -32,8 +32,13 @@ export function verdict(m, run) {
   const e = m.final_error;
   const pos = Math.hypot(e[0], e[1], e[2]);
   const now = `|e_ζ| = ${pos.toPrecision(3)} m`;
-  if (run.worst > LOST_M) return { state: 'lost', text: `airship lost: |e_ζ| reached ${run.worst.toPrecision(3)} m after ${SETTLED_BY_S} s, now ${pos.toPrecision(3)} m` };
-  if (pos < BAND_M && m.settle_1m !== null) return { state: 'tracking', text: `tracking: within 1 m since t = ${m.settle_1m.toFixed(1)} s` };
+  if (run.worst > LOST_M)
+    return {
+      state: 'lost',
+      text: `airship lost: |e_ζ| reached ${run.worst.toPrecision(3)} m after ${SETTLED_BY_S} s, now ${pos.toPrecision(3)} m`,
+    };
+  if (pos < BAND_M && m.settle_1m !== null)
+    return { state: 'tracking', text: `tracking: within 1 m since t = ${m.settle_1m.toFixed(1)} s` };
   if (run.time < SETTLED_BY_S) return { state: 'approaching', text: `approaching: ${now}` };
   return { state: 'off', text: `not tracking: ${now}, outside 1 m after ${SETTLED_BY_S} s` };
 }

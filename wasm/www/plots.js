@@ -8,22 +8,89 @@ const limit = (which, group, label) => ({ limit: which, group, label, stroke: '#
 
 /** Every panel: title, y unit and its series (a column, or a saturation limit of a channel group). */
 export const PANELS = [
-  { id: 'pos-err', title: 'Position error e_ζ', unit: 'm', series: [line('e_x', 'x', C[0]), line('e_y', 'y', C[1]), line('e_z', 'z', C[2])] },
-  { id: 'att-err', title: 'Attitude error e_γ', unit: 'rad', series: [line('e_phi', 'φ', C[0]), line('e_theta', 'θ', C[1]), line('e_psi', 'ψ', C[2])] },
-  { id: 'forces', title: 'Forces sat(u)', unit: 'N', series: [line('u_Fx', 'Fx', C[0]), line('u_Fy', 'Fy', C[1]), line('u_Fz', 'Fz', C[2]), limit('u_max', 0, 'u_max'), limit('u_min', 0, 'u_min')] },
-  { id: 'torques', title: 'Torques sat(u)', unit: 'N m', series: [line('u_Mx', 'Mx', C[0]), line('u_My', 'My', C[1]), line('u_Mz', 'Mz', C[2]), limit('u_max', 3, 'u_max'), limit('u_min', 3, 'u_min')] },
-  { id: 'obs-lin', title: 'Observer error x2 − x̂2 (position rates)', unit: 'm/s', series: [line('esterr_dx', 'ẋ', C[0]), line('esterr_dy', 'ẏ', C[1]), line('esterr_dz', 'ż', C[2])] },
-  { id: 'obs-ang', title: 'Observer error x2 − x̂2 (attitude rates)', unit: 'rad/s', series: [line('esterr_dphi', 'φ̇', C[0]), line('esterr_dtheta', 'θ̇', C[1]), line('esterr_dpsi', 'ψ̇', C[2])] },
-  { id: 'dist-lin', title: 'Disturbance D (solid) and estimate D̂ (dashed), translation', unit: 'm/s²', series: [
-    line('D_x', 'D x', C[0]), line('D_y', 'D y', C[1]), line('D_z', 'D z', C[2]),
-    line('Dhat_x', 'D̂ x', C[0], [4, 3]), line('Dhat_y', 'D̂ y', C[1], [4, 3]), line('Dhat_z', 'D̂ z', C[2], [4, 3])] },
-  { id: 'dist-ang', title: 'Disturbance D (solid) and estimate D̂ (dashed), rotation', unit: 'rad/s²', series: [
-    line('D_phi', 'D φ', C[0]), line('D_theta', 'D θ', C[1]), line('D_psi', 'D ψ', C[2]),
-    line('Dhat_phi', 'D̂ φ', C[0], [4, 3]), line('Dhat_theta', 'D̂ θ', C[1], [4, 3]), line('Dhat_psi', 'D̂ ψ', C[2], [4, 3])] },
+  {
+    id: 'pos-err',
+    title: 'Position error e_ζ',
+    unit: 'm',
+    series: [line('e_x', 'x', C[0]), line('e_y', 'y', C[1]), line('e_z', 'z', C[2])],
+  },
+  {
+    id: 'att-err',
+    title: 'Attitude error e_γ',
+    unit: 'rad',
+    series: [line('e_phi', 'φ', C[0]), line('e_theta', 'θ', C[1]), line('e_psi', 'ψ', C[2])],
+  },
+  {
+    id: 'forces',
+    title: 'Forces sat(u)',
+    unit: 'N',
+    series: [
+      line('u_Fx', 'Fx', C[0]),
+      line('u_Fy', 'Fy', C[1]),
+      line('u_Fz', 'Fz', C[2]),
+      limit('u_max', 0, 'u_max'),
+      limit('u_min', 0, 'u_min'),
+    ],
+  },
+  {
+    id: 'torques',
+    title: 'Torques sat(u)',
+    unit: 'N m',
+    series: [
+      line('u_Mx', 'Mx', C[0]),
+      line('u_My', 'My', C[1]),
+      line('u_Mz', 'Mz', C[2]),
+      limit('u_max', 3, 'u_max'),
+      limit('u_min', 3, 'u_min'),
+    ],
+  },
+  {
+    id: 'obs-lin',
+    title: 'Observer error x2 − x̂2 (position rates)',
+    unit: 'm/s',
+    series: [line('esterr_dx', 'ẋ', C[0]), line('esterr_dy', 'ẏ', C[1]), line('esterr_dz', 'ż', C[2])],
+  },
+  {
+    id: 'obs-ang',
+    title: 'Observer error x2 − x̂2 (attitude rates)',
+    unit: 'rad/s',
+    series: [line('esterr_dphi', 'φ̇', C[0]), line('esterr_dtheta', 'θ̇', C[1]), line('esterr_dpsi', 'ψ̇', C[2])],
+  },
+  {
+    id: 'dist-lin',
+    title: 'Disturbance D (solid) and estimate D̂ (dashed), translation',
+    unit: 'm/s²',
+    series: [
+      line('D_x', 'D x', C[0]),
+      line('D_y', 'D y', C[1]),
+      line('D_z', 'D z', C[2]),
+      line('Dhat_x', 'D̂ x', C[0], [4, 3]),
+      line('Dhat_y', 'D̂ y', C[1], [4, 3]),
+      line('Dhat_z', 'D̂ z', C[2], [4, 3]),
+    ],
+  },
+  {
+    id: 'dist-ang',
+    title: 'Disturbance D (solid) and estimate D̂ (dashed), rotation',
+    unit: 'rad/s²',
+    series: [
+      line('D_phi', 'D φ', C[0]),
+      line('D_theta', 'D θ', C[1]),
+      line('D_psi', 'D ψ', C[2]),
+      line('Dhat_phi', 'D̂ φ', C[0], [4, 3]),
+      line('Dhat_theta', 'D̂ θ', C[1], [4, 3]),
+      line('Dhat_psi', 'D̂ ψ', C[2], [4, 3]),
+    ],
+  },
 ];
 
 /** The columns a Trace must keep for these panels. */
-export const PLOTTED_COLUMNS = ['t', ...new Set(PANELS.flatMap((p) => p.series.filter((s) => s.col).map((s) => s.col)))];
+export const PLOTTED_COLUMNS = [
+  't',
+  ...new Set(PANELS.flatMap((p) => p.series.filter((s) => s.col).map((s) => s.col))),
+];
+
+const HEIGHT = 220; // px of each panel's plotting area (the width is the panel's)
 
 export class TimeSeriesPlots {
   constructor(container) {
@@ -35,19 +102,39 @@ export class TimeSeriesPlots {
       container.appendChild(div);
       const opts = {
         title: `${panel.title} [${panel.unit}]`,
-        width: this.width(),
-        height: 220,
+        width: div.clientWidth || 400,
+        height: HEIGHT,
         scales: { x: { time: false } },
         axes: [{ label: 't [s]' }, { size: 70 }],
-        series: [{ label: 't' }, ...panel.series.map((s) => ({ label: s.label, stroke: s.stroke, width: 1, dash: s.dash, points: { show: false } }))],
+        series: [
+          { label: 't' },
+          ...panel.series.map((s) => ({
+            label: s.label,
+            stroke: s.stroke,
+            width: 1,
+            dash: s.dash,
+            points: { show: false },
+          })),
+        ],
       };
-      return { panel, plot: new uPlot(opts, [[], ...panel.series.map(() => [])], div) };
+      return { panel, div, plot: new uPlot(opts, [[], ...panel.series.map(() => [])], div) };
     });
-    window.addEventListener('resize', () => this.plots.forEach(({ plot }) => plot.setSize({ width: this.width(), height: 220 })));
+    // Each plot is as wide as its panel, which the page's grid sizes. Resized on the next frame,
+    // not inside the observer: a resize changes the panel's height (the legend re-wraps), which
+    // inside the callback would be a ResizeObserver loop.
+    const byDiv = new Map(this.plots.map((p) => [p.div, p.plot]));
+    this.pending = new Map();
+    this.observer = new ResizeObserver((entries) => {
+      for (const e of entries) this.pending.set(byDiv.get(e.target), Math.floor(e.contentRect.width));
+      requestAnimationFrame(() => this.applyPendingSizes());
+    });
+    for (const { div } of this.plots) this.observer.observe(div);
   }
 
-  width() {
-    return Math.max(420, Math.floor((this.container.clientWidth || 920) / 2) - 12);
+  applyPendingSizes() {
+    for (const [plot, width] of this.pending)
+      if (width > 0 && width !== plot.width) plot.setSize({ width, height: HEIGHT });
+    this.pending.clear();
   }
 
   /** Redraws every panel from a Trace; limits = { u_max: [6], u_min: [6] } of the scenario. */
@@ -61,13 +148,16 @@ export class TimeSeriesPlots {
 
   /** The last value of each panel's first series (the test checks the shown law switches). */
   lastValues() {
-    return Object.fromEntries(this.plots.map(({ panel, plot }) => [panel.id, plot.data[1][plot.data[1].length - 1] ?? null]));
+    return Object.fromEntries(
+      this.plots.map(({ panel, plot }) => [panel.id, plot.data[1][plot.data[1].length - 1] ?? null]),
+    );
   }
 
   /** Non-finite values in the panels' data (a refused step must never put a NaN on a plot). */
   nonFiniteCount() {
     let n = 0;
-    for (const { plot } of this.plots) for (const series of plot.data) for (const v of series) if (!Number.isFinite(v)) n++;
+    for (const { plot } of this.plots)
+      for (const series of plot.data) for (const v of series) if (!Number.isFinite(v)) n++;
     return n;
   }
 

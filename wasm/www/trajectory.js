@@ -22,7 +22,8 @@ export class TrajectoryView {
     this.drawn = {};
     this.enabled = webglAvailable();
     if (!this.enabled) {
-      container.textContent = 'WebGL is not available in this browser: the 3-D view is off (plots and metrics still run).';
+      container.textContent =
+        'WebGL is not available in this browser: the 3-D view is off (plots and metrics still run).';
       return;
     }
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -31,15 +32,29 @@ export class TrajectoryView {
     this.renderer.setClearColor(0xf6f7fb);
     container.appendChild(this.renderer.domElement);
     this.scene = new THREE.Scene();
-    this.camera = new THREE.PerspectiveCamera(45, (container.clientWidth || 900) / (container.clientHeight || 380), 1, 1e5);
+    this.camera = new THREE.PerspectiveCamera(
+      45,
+      (container.clientWidth || 900) / (container.clientHeight || 380),
+      1,
+      1e5,
+    );
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.scene.add(new THREE.AmbientLight(0xffffff, 1));
-    window.addEventListener('resize', () => {
-      const w = container.clientWidth || 900, h = container.clientHeight || 380;
-      this.renderer.setSize(w, h);
-      this.camera.aspect = w / h;
-      this.camera.updateProjectionMatrix();
-    });
+    // The canvas follows its container (the page's grid sizes it), on the next frame: resizing
+    // inside the observer's callback would be a ResizeObserver loop.
+    new ResizeObserver(() => requestAnimationFrame(() => this.resize())).observe(container);
+  }
+
+  resize() {
+    const w = this.container.clientWidth,
+      h = this.container.clientHeight;
+    if (w === 0 || h === 0) return;
+    const size = this.renderer.getSize(new THREE.Vector2());
+    if (size.x === w && size.y === h) return;
+    this.renderer.setSize(w, h);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.render();
   }
 
   /** Starts a new run: reference path (Float64Array x,y,z,...), capacity points per law. */
@@ -48,7 +63,8 @@ export class TrajectoryView {
     this.scene.clear();
     this.scene.add(new THREE.AmbientLight(0xffffff, 1));
     const pts = [];
-    for (let i = 0; i < referencePath.length; i += 3) pts.push([referencePath[i], referencePath[i + 1], referencePath[i + 2]]);
+    for (let i = 0; i < referencePath.length; i += 3)
+      pts.push([referencePath[i], referencePath[i + 1], referencePath[i + 2]]);
     pts.push(start);
     // Centre on the reference so that kilometres of altitude do not lose float precision.
     const lo = [0, 1, 2].map((k) => Math.min(...pts.map((p) => p[k])));
@@ -66,7 +82,10 @@ export class TrajectoryView {
       this.lines[law] = geom;
       this.drawn[law] = 0;
       this.scene.add(new THREE.Line(geom, new THREE.LineBasicMaterial({ color: COLORS[law] })));
-      const marker = new THREE.Mesh(new THREE.SphereGeometry(4, 12, 8), new THREE.MeshBasicMaterial({ color: COLORS[law] }));
+      const marker = new THREE.Mesh(
+        new THREE.SphereGeometry(4, 12, 8),
+        new THREE.MeshBasicMaterial({ color: COLORS[law] }),
+      );
       this.markers[law] = marker;
       this.scene.add(marker);
     }
