@@ -5,6 +5,7 @@
 //! `controller.measurement_noise` declares that).
 use crate::error::ConfigError;
 use crate::sampled_observer::Freshness;
+use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
 /// Position sensor classes (std per axis): `"rtk"` 0.02 m, `"sbas"` 0.4 m, `"gps"` 2.5 m.
@@ -204,6 +205,20 @@ impl Sensors {
     /// True when every group is fresh at every sample (no rate, no outage).
     pub fn always_fresh(&self) -> bool {
         self.position_rate == 0.0 && self.attitude_rate == 0.0 && self.outages.as_slice().is_empty()
+    }
+
+    /// What sample k (time t, sample time dt) hands the controller, of a validated table: y, the
+    /// new measurement `measured` where its group is fresh and the group's last measurement
+    /// `held` where not (the first sample is a full measurement), and the freshness. The native
+    /// simulation and the CLI's FMU master both sample through this.
+    pub fn sample(&self, k: u64, t: f64, dt: f64, measured: &Vector6, held: &Vector6) -> (Vector6, Freshness) {
+        let fresh = if self.always_fresh() { Freshness::ALL } else { self.fresh_at(k, t, dt) };
+        let y = if fresh == Freshness::ALL || k == 0 {
+            *measured
+        } else {
+            Vector6::from_fn(|i, _| if fresh.channel(i) { measured[i] } else { held[i] })
+        };
+        (y, fresh)
     }
 }
 

@@ -13,7 +13,6 @@ use crate::noise::NoiseSource;
 use crate::plant::{Plant, PlantState};
 use crate::reference::{Reference, ReferenceSource};
 use crate::rk4::{rk4, OdeState};
-use crate::sampled_observer::Freshness;
 use crate::scenario::{Measurement, Scenario};
 use crate::Vector6;
 
@@ -168,8 +167,9 @@ impl Simulation {
         self.metrics = Self::accumulator(&self.scenario);
     }
 
-    /// The metrics of a run: RMS errors over its second half (docs/scenario.md, "Metrics").
-    fn accumulator(scenario: &Scenario) -> MetricsAccumulator {
+    /// The metrics of a run: RMS errors over its second half (docs/scenario.md, "Metrics"); the
+    /// CLI's FMU master accumulates with the same.
+    pub fn accumulator(scenario: &Scenario) -> MetricsAccumulator {
         MetricsAccumulator::new(scenario.dt).with_rms_from(0.5 * scenario.duration)
     }
 
@@ -232,14 +232,7 @@ impl Simulation {
         let t = self.time();
         let mut noise = self.noise;
         let n = noise.draw();
-        let measured = self.state.x1 + n;
-        let sensors = &self.scenario.sensors;
-        let fresh = if sensors.always_fresh() { Freshness::ALL } else { sensors.fresh_at(self.k, t, dt) };
-        let y = if fresh == Freshness::ALL || self.k == 0 {
-            measured
-        } else {
-            Vector6::from_fn(|i, _| if fresh.channel(i) { measured[i] } else { self.held_y[i] })
-        };
+        let (y, fresh) = self.scenario.sensors.sample(self.k, t, dt, &(self.state.x1 + n), &self.held_y);
         let kin = Kinematics::of_x1(&self.state.x1)?;
         let x2 = kin.r(&self.state.nu);
         let out = *self.controller.output_fresh(t, &y, fresh)?;
