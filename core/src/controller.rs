@@ -18,6 +18,7 @@ use crate::bsmc::Bsmc;
 use crate::discrete_observer::{CorrectionGains, DiscreteObserver, ObserverReport};
 use crate::dynamics::Airship;
 use crate::error::{ConfigError, StepError};
+use crate::error_source::ErrorSource;
 use crate::kinematics::Kinematics;
 use crate::observer::Observer;
 use crate::params::ModelParams;
@@ -91,6 +92,8 @@ pub struct ControllerConfig {
     pub eta: [f64; 6],
     /// Switching function.
     pub switching: Switching,
+    /// What e1 is formed from: the measurement (the paper's law) or the observer's estimate.
+    pub error_source: ErrorSource,
     /// Boundary layer eps of sat/tanh switching.
     pub boundary_layer: f64,
     /// Upper actuator limits [N, N m].
@@ -132,6 +135,7 @@ impl Default for ControllerConfig {
             rho_s: [0.2; 6],
             eta: [0.2; 6],
             switching: Switching::Sign,
+            error_source: ErrorSource::Measurement,
             boundary_layer: 0.05,
             u_max: sat.u_max,
             u_min: sat.u_min,
@@ -552,7 +556,10 @@ impl TrackingController {
             ObserverKind::Eso => self.eso.correct(&prior, y, base.interval[0]),
         };
         let reference = self.reference.at(t);
-        let e1 = reference.error_of(&y_used);
+        let e1 = match self.config.error_source {
+            ErrorSource::Measurement => reference.error_of(&y_used),
+            ErrorSource::Estimate => reference.error_of(&post.x1),
+        };
         let e2_hat = post.x2 - reference.vel;
         let drift = self.model.drift(&kin, &post.x2);
         let input = LawInput {

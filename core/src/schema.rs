@@ -6,6 +6,7 @@
 //! allowed ranges"; docs/model.md, "Validity of the parameters").
 use crate::controller::{ControllerConfig, Law};
 use crate::error::ConfigError;
+use crate::error_source::ErrorSource;
 use crate::params::ModelParams;
 use crate::sampled_observer::ObserverKind;
 use crate::switching::Switching;
@@ -198,7 +199,7 @@ pub const REFERENCE_SOURCE_CODES: &[(i32, &str)] = &[(1, "helix"), (2, "external
 
 /// Every setting of [`ControllerConfig`] except its nominal model (see [`MODEL`]).
 #[rustfmt::skip] // one entry per line: the line that defines the parameter
-pub static CONTROLLER: [Parameter<ControllerConfig>; 24] = [
+pub static CONTROLLER: [Parameter<ControllerConfig>; 25] = [
     code!("law", law, Law, Fixed, "control law: 1 = BNFTSMC (the paper's), 2 = BSMC (the baseline)",
         "1 (bnftsmc) or 2 (bsmc)"),
     code!("observer", observer, ObserverKind, Fixed,
@@ -229,6 +230,9 @@ pub static CONTROLLER: [Parameter<ControllerConfig>; 24] = [
     channels!("eta", eta, ACCEL, Tunable, "switching gain eta", ">= 0", |_, _, v| non_negative(v)),
     code!("switching", switching, Switching, Tunable,
         "switching function: 1 = sign (the paper's), 2 = sat(s/eps), 3 = tanh(s/eps)", "1 (sign), 2 (sat) or 3 (tanh)"),
+    code!("error_source", error_source, ErrorSource, Tunable,
+        "what the tracking error e1 is formed from: 1 = the measurement y (the paper's), 2 = the observer's estimate \
+         x1_hat (filters sensor noise)", "1 (measurement) or 2 (estimate)"),
     scalar!("boundary_layer", boundary_layer, ONE, Tunable, "boundary layer eps of sat/tanh switching",
         "finite, and boundary_layer > 0 unless switching = sign",
         |c, _, v| v.is_finite() && (c.switching == Switching::Sign || v > 0.0)),
