@@ -1,7 +1,8 @@
-//! The JavaScript API (`wasm-bindgen`): class `Simulation` over [`LiveSimulation`], plus
-//! `columns()`. Scenarios and patches are JSON strings or plain objects with the TOML file's keys;
+//! The JavaScript API (`wasm-bindgen`): class `Simulation` over [`LiveSimulation`], class
+//! `Controller` over [`LiveController`], plus `columns()` and `parameters()`. Scenarios and patches are JSON strings or plain objects with the TOML file's keys;
 //! metrics come back as the object `strato simulate --json` prints. Every refusal is a thrown JS
 //! `Error` carrying core's message (field, value, allowed range); nothing here panics.
+use crate::live_controller::{self, LiveController};
 use crate::live_simulation::LiveSimulation;
 use crate::parameters::{self, Value};
 use js_sys::{Float64Array, JSON};
@@ -15,6 +16,18 @@ export interface Metrics {
   iae_pos: number; iae_att: number; itae_pos: number; itae_att: number;
   ise_force: number; ise_torque: number; final_error: number[];
   settle_1m: number | null; settle_0p1m: number | null; peak_u: number[]; tv_u: number[];
+  /** RMS of |zeta_e| [m] and |gamma_e| [rad] over the second half of the run. */
+  rms_pos: number; rms_att: number;
+}
+/** The discrete observer's effective gains at a sample time and its error system's poles per
+ *  channel (x, y, z, phi, theta, psi): core's `ObserverReport`. */
+export interface ObserverReport {
+  sample_time: number;
+  /** Per channel: true where the gains are the steady-state Kalman gains of a declared noise. */
+  declared: boolean[];
+  gains: { l1: number[]; l2: number[]; l3: number[] };
+  /** Three discrete poles per channel; rate = -ln|z| / T [rad/s] (null: deadbeat). */
+  poles: { re: number; im: number; rate: number | null }[][];
 }
 /** One entry of core's parameter tables (`strato_core::schema`), as `parameters()` lists it. */
 export interface Parameter {
@@ -291,6 +304,21 @@ impl WasmSimulation {
         self.live.sampling_advice()
     }
 
+    /// Core's report of the discrete observer at `sampleTime` (default: the scenario's dt): the
+    /// effective gains per channel (the Kalman gains where `controller.measurement_noise` is
+    /// declared, the triple pole of omega_o elsewhere) and the poles they place. With a sensor
+    /// rate, a group is corrected after its own period (1 / rate): ask at that sample time.
+    /// `undefined` when the run does not correct with the discrete observer (the paper's ESO, or
+    /// `continuous` measurement).
+    #[wasm_bindgen(js_name = observerReport, unchecked_return_type = "ObserverReport | undefined")]
+    pub fn observer_report(
+        &self,
+        #[wasm_bindgen(js_name = sampleTime)] sample_time: Option<f64>,
+    ) -> Result<JsValue, JsError> {
+        let report = self.live.observer_report_json(sample_time).map_err(|e| JsError::new(&e))?;
+        Ok(report.map_or(JsValue::UNDEFINED, |r| parse(&r)))
+    }
+
     /// Current time t_k [s].
     #[wasm_bindgen(getter)]
     pub fn time(&self) -> f64 {
@@ -313,5 +341,88 @@ impl WasmSimulation {
     #[wasm_bindgen(getter)]
     pub fn finished(&self) -> bool {
         self.live.simulation().is_finished()
+    }
+}
+
+/// Core's sampled controller alone, for a loop whose plant and sensors are in JavaScript (the
+/// browser's libstrato `strato_controller`): one `step` per sample.
+#[wasm_bindgen(js_name = Controller)]
+pub struct WasmController {
+    live: LiveController,
+}
+
+#[wasm_bindgen(js_class = Controller)]
+impl WasmController {
+    /// Builds the controller of a scenario (JSON string or object with the TOML file's keys):
+    /// `controller` (its `observer` as given: a controller alone always samples), `model` (the
+    /// nominal model), `reference` (the helix) and `dt` (the sample time). Validated by core.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "ScenarioInput | undefined")] scenario: Option<JsValue>,
+    ) -> Result<WasmController, JsError> {
+        let text = json_text(&scenario.unwrap_or(JsValue::UNDEFINED), "scenario", "")?;
+        let live = LiveController::from_json(&text).map_err(|e| JsError::new(&e))?;
+        Ok(WasmController { live })
+    }
+
+    /// One sample with both groups of y new: `stepFresh(t, y, 3, h)`.
+    pub fn step(
+        &mut self,
+        t: f64,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array | number[]")] y: &[f64],
+        h: Option<f64>,
+    ) -> Result<Float64Array, JsError> {
+        self.step_fresh(t, y, 3.0, h)
+    }
+
+    /// One sample: y (x, y, z [m], phi, theta, psi [rad]) measured at t [s], of which the groups
+    /// in the mask `fresh` are new measurements (bit 0 = 1: position, bit 1 = 2: attitude; 3 =
+    /// both), held for h [s] (default: the sample time). A stale group is predicted, not
+    /// corrected, and its values in y are not used. Returns sat(u) (6 values: forces [N],
+    /// torques [N m]). A refused sample throws core's reason and changes nothing.
+    #[wasm_bindgen(js_name = stepFresh)]
+    pub fn step_fresh(
+        &mut self,
+        t: f64,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array | number[]")] y: &[f64],
+        fresh: f64,
+        h: Option<f64>,
+    ) -> Result<Float64Array, JsError> {
+        let fresh = live_controller::freshness(fresh).map_err(|e| JsError::new(&e))?;
+        let u = self.live.step(t, y, fresh, h).map_err(|e| JsError::new(&e))?;
+        Ok(Float64Array::from(&u[..]))
+    }
+
+    /// Back to the controller as built.
+    pub fn reset(&mut self) {
+        self.live.reset();
+    }
+
+    /// Core's report of the discrete observer at `sampleTime` (default: the sample time); see
+    /// `Simulation.observerReport`. Reported whichever observer is configured.
+    #[wasm_bindgen(js_name = observerReport, unchecked_return_type = "ObserverReport")]
+    pub fn observer_report(
+        &self,
+        #[wasm_bindgen(js_name = sampleTime)] sample_time: Option<f64>,
+    ) -> Result<JsValue, JsError> {
+        self.live.observer_report_json(sample_time).map(|r| parse(&r)).map_err(|e| JsError::new(&e))
+    }
+
+    /// The configured sample time [s].
+    #[wasm_bindgen(getter, js_name = sampleTime)]
+    pub fn sample_time(&self) -> f64 {
+        self.live.sample_time()
+    }
+
+    /// The velocity estimate x2_hat the last step's law used (`undefined` before the first).
+    #[wasm_bindgen(getter, js_name = x2Hat)]
+    pub fn x2_hat(&self) -> Option<Float64Array> {
+        self.live.last().map(|o| Float64Array::from(o.x2_hat.as_slice()))
+    }
+
+    /// The disturbance estimate D_hat the last step's law used (`undefined` before the first).
+    #[wasm_bindgen(getter, js_name = dHat)]
+    pub fn d_hat(&self) -> Option<Float64Array> {
+        self.live.last().map(|o| Float64Array::from(o.d_hat.as_slice()))
     }
 }

@@ -8,6 +8,9 @@
 //! * [`scenario_json`]: a scenario from JSON with the TOML file's keys, and deep patches of it,
 //! * [`live_simulation`]: the run the page drives (scenario, simulation, sample batches, setters),
 //!   plain Rust so that it is tested natively,
+//! * [`live_controller`]: core's sampled controller alone, stepped with a freshness mask (which
+//!   groups of y are new measurements), for a JavaScript loop with its own plant,
+//! * [`observer_report`]: the discrete observer's effective gains and poles as JSON,
 //! * [`parameters`]: every controller setting and model parameter of core's tables
 //!   (`strato_core::schema`), set, read and listed by key,
 //! * [`bindings`]: the `#[wasm_bindgen]` JavaScript API over it.
@@ -15,8 +18,11 @@
 #![warn(missing_docs)]
 
 pub mod bindings;
+pub mod live_controller;
 pub mod live_simulation;
+pub mod observer_report;
 pub mod parameters;
 pub mod scenario_json;
 
+pub use live_controller::LiveController;
 pub use live_simulation::LiveSimulation;

@@ -159,6 +159,22 @@ impl LiveSimulation {
         self.simulation.controller().sampling_advice(s.dt).map(|a| a.to_string())
     }
 
+    /// Core's report of the discrete observer (its effective gains and poles, docs/control.md
+    /// "Declared measurement noise") at sample time h, the scenario's dt if None, as JSON; None
+    /// when the run does not correct with the discrete observer (the paper's ESO, or
+    /// `continuous` measurement), whose gains these are not.
+    pub fn observer_report_json(&self, h: Option<f64>) -> Result<Option<String>, String> {
+        let s = self.scenario();
+        let h = h.unwrap_or(s.dt);
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("invalid sample time {h}: allowed > 0 s and finite"));
+        }
+        if s.controller_config().observer != strato_core::ObserverKind::Discrete {
+            return Ok(None);
+        }
+        Ok(Some(crate::observer_report::to_json(&self.simulation.controller().observer_report(h))))
+    }
+
     /// Sample time and RK4 step [s].
     pub fn set_dt(&mut self, dt: f64) -> Result<(), String> {
         let mut s = *self.scenario();
@@ -487,6 +503,45 @@ mod tests {
             live.simulation().controller().sampling_advice(0.2).unwrap().to_string(),
             "the discrete observer too is advised against T > 0.1 s"
         );
+    }
+
+    #[test]
+    fn sensor_scenarios_run_as_core_runs_them() {
+        // SBAS + AHRS at 100 Hz with a 10 Hz GNSS, defaults and declared noise: the wrapper's
+        // metrics (RMS errors included) are core's, exactly.
+        for declared in [false, true] {
+            let mut s = Scenario { measurement: Measurement::Sampled, dt: 0.01, duration: 20.0, ..Scenario::default() };
+            s.sensors.position = Some(strato_core::PositionSensor::Sbas);
+            s.sensors.attitude = Some(strato_core::AttitudeSensor::Ahrs);
+            s.sensors.position_rate = 10.0;
+            if declared {
+                s.controller.measurement_noise = s.sensors.std();
+            }
+            let mut live = LiveSimulation::new(&s).unwrap();
+            while !live.run(777, 10).unwrap().is_empty() {}
+            let m = Simulation::new(&s).unwrap().run(|_| {}).unwrap();
+            assert_eq!(live.metrics(), m);
+            assert!(m.rms_pos > 0.0 && m.rms_att > 0.0);
+            let json: serde_json::Value = serde_json::from_str(&live.metrics_json()).unwrap();
+            assert_eq!((json["rms_pos"].as_f64(), json["rms_att"].as_f64()), (Some(m.rms_pos), Some(m.rms_att)));
+            let report: serde_json::Value =
+                serde_json::from_str(&live.observer_report_json(Some(0.1)).unwrap().unwrap()).unwrap();
+            assert_eq!(report["declared"][0], declared);
+            assert_eq!(report["sample_time"], 0.1);
+        }
+    }
+
+    #[test]
+    fn the_observer_report_is_the_discrete_observers_only() {
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        assert_eq!(live.observer_report_json(None).unwrap(), None, "continuous: the paper's ESO");
+        live.set_measurement("sampled").unwrap();
+        live.set_dt(0.01).unwrap();
+        let r = live.observer_report_json(None).unwrap().unwrap();
+        assert_eq!(r, crate::observer_report::to_json(&live.simulation().controller().observer_report(0.01)));
+        live.set_parameter("observer", &name("eso")).unwrap();
+        assert_eq!(live.observer_report_json(None).unwrap(), None);
+        assert!(live.observer_report_json(Some(0.0)).unwrap_err().contains("sample time 0"));
     }
 
     #[test]

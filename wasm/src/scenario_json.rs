@@ -186,6 +186,48 @@ mod tests {
     }
 
     #[test]
+    fn sensors_and_declared_noise_are_cores_keys() {
+        let json = r#"{"measurement": "sampled", "dt": 0.01,
+            "sensors": {"position": "sbas", "attitude": "ahrs", "position_rate": 10, "outages": [[120, 130]]},
+            "controller": {"measurement_noise": [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017], "disturbance_rate": 0.05}}"#;
+        let p = scenario_from_json(json).unwrap();
+        let direct: Scenario = serde_json::from_str(json).unwrap();
+        assert_eq!(p, direct, "the same scenario as core's serde reads");
+        assert_eq!(p.sensors.std(), [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017]);
+        assert_eq!(p.sensors.outages.as_slice(), &[[120.0, 130.0]]);
+        assert_eq!(p.controller.disturbance_rate, [0.05; 6], "one number sets all six");
+        assert_eq!(scenario_from_json(&scenario_to_value(&p).to_string()).unwrap(), p, "round trip");
+        // The page turns a sensor class off with null (a patch cannot delete a key).
+        let off = patched(&p, r#"{"sensors": {"position": null, "attitude": null}}"#).unwrap();
+        assert!(!off.sensors.has_noise());
+        assert_eq!(off.sensors.position_rate, 10.0, "other sensor keys stay");
+    }
+
+    #[test]
+    fn bad_sensor_keys_are_refused_in_cores_words() {
+        let e = scenario_from_json(r#"{"sensors": {"positon": "gps"}}"#).unwrap_err();
+        assert!(e.starts_with("invalid sensors.positon = \"gps\": unknown field `positon`, expected one of"), "{e}");
+        let e = scenario_from_json(r#"{"sensors": {"position": "glonass"}}"#).unwrap_err();
+        assert_eq!(
+            e,
+            "invalid sensors.position = \"glonass\": unknown variant `glonass`, expected one of `rtk`, `sbas`, `gps`"
+        );
+        // Values core's validation refuses: exactly core's message.
+        for (json, field) in [
+            (r#"{"measurement": "sampled", "dt": 0.01, "sensors": {"position_rate": 30}}"#, "position_rate"),
+            (r#"{"sensors": {"attitude_std": [0, -1, 0]}}"#, "attitude_std"),
+            (r#"{"measurement": "sampled", "sensors": {"outages": [[2, 1]]}}"#, "outages"),
+        ] {
+            let e = scenario_from_json(json).unwrap_err();
+            let core = serde_json::from_str::<Scenario>(json).unwrap().validate().unwrap_err();
+            assert_eq!(e, core.to_string());
+            assert!(e.starts_with(&format!("invalid sensors.{field}")), "{e}");
+        }
+        let e = scenario_from_json(r#"{"controller": {"measurement_noise": [0, 0, 0, 0, 0, -0.1]}}"#).unwrap_err();
+        assert_eq!(e, "invalid controller.measurement_noise[6] = -0.1: allowed >= 0 and finite");
+    }
+
+    #[test]
     fn unknown_keys_and_malformed_json_are_refused() {
         let e = scenario_from_json(r#"{"controler": {}}"#).unwrap_err();
         assert!(e.contains("unknown field `controler`"), "{e}");
