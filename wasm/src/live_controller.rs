@@ -1,14 +1,14 @@
 //! Core's sampled controller alone (`TrackingController`), for a JavaScript loop that has its own
 //! plant or its own sensors: the browser's counterpart of libstrato's `strato_controller`. One
-//! step is core's sample: `output_fresh` at (t, y) with the groups of y that are new
-//! measurements, then `commit` over the interval; nothing of the observer or the law is here.
+//! step is core's sample (`TrackingController::step_fresh`: the output at (t, y) with the groups
+//! of y that are new measurements, then the commit over the interval); nothing of the observer
+//! or the law is here.
 //!
 //! Its configuration is read from a scenario (the TOML file's keys): `controller` with `model` as
 //! its nominal model, `reference` (the helix to follow) and `dt` (the sample time). Unlike a
 //! [`strato_core::Simulation`], the observer is always `controller.observer` (a controller alone
 //! always samples: `measurement` does not apply).
 use crate::scenario_json::scenario_from_json;
-use strato_core::controller::valid_step;
 use strato_core::{ControlOutput, ControllerConfig, Freshness, ReferenceSource, Scenario, TrackingController, Vector6};
 
 /// A running controller and what its last step output.
@@ -52,13 +52,7 @@ impl LiveController {
             format!("invalid y: expected 6 numbers (x, y, z [m], phi, theta, psi [rad]), got {}", y.len())
         })?;
         let h = h.unwrap_or(self.sample_time);
-        // The interval first, as core's own step checks it (the same error for the same call).
-        if !valid_step(h, self.inner.config().max_step) {
-            return Err(strato_core::StepError::InvalidStep { dt: h }.to_string());
-        }
-        let out = *self.inner.output_fresh(t, &Vector6::from(y), fresh).map_err(|e| e.to_string())?;
-        // A refused commit leaves the state as it was (core's output is only a cache until then).
-        self.inner.commit(h).map_err(|e| e.to_string())?;
+        let out = self.inner.step_fresh(t, &Vector6::from(y), fresh, h).map_err(|e| e.to_string())?;
         self.last = Some(out);
         Ok([out.u[0], out.u[1], out.u[2], out.u[3], out.u[4], out.u[5]])
     }
