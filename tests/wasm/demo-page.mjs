@@ -63,8 +63,14 @@ export async function launch(viewport = { width: 1300, height: 1000 }) {
   });
 }
 
-/** Serves the test hook at `base`test-hooks.js for this page (the page itself has no such file). */
+/** Serves the test hook at `base`test-hooks.js for this page (the page itself has no such file),
+ *  and records the page's error events from its first script on (window.__errorEvents): some,
+ *  like a ResizeObserver loop, reach window.onerror without a console message. */
 export async function routeHooks(page, base) {
+  await page.addInitScript(() => {
+    window.__errorEvents = [];
+    window.addEventListener('error', (e) => window.__errorEvents.push(String(e.message)));
+  });
   await page.route(`${base}test-hooks.js`, (route) =>
     route.fulfill({ path: HOOKS, contentType: 'text/javascript; charset=utf-8' }),
   );

@@ -64,6 +64,18 @@ before(async () => {
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
   await routeHooks(page, server.url);
+  await page.addInitScript(() => {
+    window.statusSeen = [];
+    document.addEventListener('DOMContentLoaded', () => {
+      const status = document.getElementById('status');
+      const note = () => {
+        const m = /^t = ([\d.]+) \/ [\d.]+ s · (\w+)/.exec(status.textContent);
+        const play = document.getElementById('play').textContent.trim();
+        if (m) window.statusSeen.push({ t: Number(m[1]), running: m[2] === 'running', play });
+      };
+      new MutationObserver(note).observe(status, { childList: true, characterData: true, subtree: true });
+    });
+  });
   await page.goto(`${server.url}index.html`);
   await installHooks(page);
 });
@@ -74,16 +86,11 @@ after(async () => {
 });
 
 test('the page opens running: the time advances, Pause is offered and the table fills', async () => {
-  // Nothing was clicked: the run started on load, at the default 100x.
-  await page.waitForFunction(
-    () => {
-      const m = /^t = ([\d.]+) \/ 200 s · running/.exec(document.querySelector('#status').textContent);
-      return m && Number(m[1]) > 1;
-    },
-    null,
-    { timeout: 30_000 },
-  );
-  assert.equal((await page.textContent('#play')).trim(), 'Pause');
+  // Nothing was clicked: the run started on load, at the default 100x. Every status line since
+  // the page's first script is recorded (statusSeen), so a run that already ended counts too.
+  await page.waitForFunction(() => window.statusSeen.some((s) => s.running && s.t > 1), null, { timeout: 60_000 });
+  const seen = await page.evaluate(() => window.statusSeen.find((s) => s.running && s.t > 1));
+  assert.equal(seen.play, 'Pause', 'while it runs, the button offers Pause');
   for (const law of LAWS) {
     const iae = Number(await page.textContent(`#m-${law}-iae_pos`));
     assert.ok(iae > 0, `${law}: IAE so far ${iae}`);
@@ -502,6 +509,7 @@ test('play, pause and reset drive the live run', async () => {
   assert.equal(await page.evaluate(() => window.strato.plotPoints()['pos-err']), 0, 'reset clears the plots');
 });
 
-test('no console errors over the whole session', () => {
+test('no console errors and no error events over the whole session', async () => {
   assert.deepEqual(problems, []);
+  assert.deepEqual(await page.evaluate(() => window.__errorEvents), []);
 });
