@@ -233,8 +233,9 @@ def test_the_workers_need_no_checkout(cluster: Cluster) -> None:
         return shutil.which("strato"), checkout, uploaded
 
     with Client(cluster.address, timeout="30s") as c:
-        strato_campaign.install_files(c, {"config.toml": b""})
+        name, _ = strato_campaign.install_files(c, {"config.toml": b""})
         seen = c.run(where)
+        strato_campaign.remove_files(c, name)
     assert set(seen.values()) == {(None, False, True)}, seen
 
 
