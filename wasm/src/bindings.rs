@@ -18,6 +18,8 @@ export interface Metrics {
   settle_1m: number | null; settle_0p1m: number | null; peak_u: number[]; tv_u: number[];
   /** RMS of |zeta_e| [m] and |gamma_e| [rad] over the second half of the run. */
   rms_pos: number; rms_att: number;
+  /** |zeta_e| [m] and |gamma_e| [rad] at the end (of final_error). */
+  final_position_error: number; final_attitude_error: number;
 }
 /** The discrete observer's effective gains at a sample time and its error system's poles per
  *  channel (x, y, z, phi, theta, psi): core's `ObserverReport`. */

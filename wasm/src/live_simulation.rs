@@ -90,10 +90,11 @@ impl LiveSimulation {
         self.simulation.metrics()
     }
 
-    /// [`Self::metrics`] as the CLI's JSON object.
+    /// [`Self::metrics`] as the CLI's JSON object: core's metrics, then |zeta_e| and |gamma_e|
+    /// at the end (`final_position_error`, `final_attitude_error`, computed by core), the keys
+    /// in the order `strato simulate --json` prints them.
     pub fn metrics_json(&self) -> String {
-        // Metrics are numbers, arrays and nulls: serialization cannot fail.
-        serde_json::to_string(&self.metrics()).unwrap_or_default()
+        metrics_report_json(&self.metrics())
     }
 
     /// Back to t = 0 with the same scenario.
@@ -226,6 +227,24 @@ impl LiveSimulation {
     }
 }
 
+/// The JSON object of `strato simulate --json` for a run's metrics.
+pub fn metrics_report_json(metrics: &Metrics) -> String {
+    #[derive(serde::Serialize)]
+    struct Report<'a> {
+        #[serde(flatten)]
+        metrics: &'a Metrics,
+        final_position_error: f64,
+        final_attitude_error: f64,
+    }
+    let report = Report {
+        metrics,
+        final_position_error: metrics.final_position_error(),
+        final_attitude_error: metrics.final_attitude_error(),
+    };
+    // Numbers, arrays and nulls: serialization cannot fail.
+    serde_json::to_string(&report).unwrap_or_default()
+}
+
 /// A lower-case name of a serde enum, with the allowed names in the error.
 fn parse_name<T: DeserializeOwned>(field: &str, name: &str) -> Result<T, String> {
     serde_json::from_value(serde_json::Value::String(name.to_owned()))
@@ -264,7 +283,15 @@ mod tests {
             let mut sim = Simulation::new(&s).unwrap();
             let m = sim.run(|_| {}).unwrap();
             assert_eq!(live.metrics(), m);
-            assert_eq!(live.metrics_json(), serde_json::to_string(&m).unwrap());
+            let json = live.metrics_json();
+            let core = serde_json::to_string(&m).unwrap();
+            // Core's object with the two final errors appended, as the CLI prints it.
+            let tail = format!(
+                r#","final_position_error":{},"final_attitude_error":{}}}"#,
+                serde_json::to_string(&m.final_position_error()).unwrap(),
+                serde_json::to_string(&m.final_attitude_error()).unwrap()
+            );
+            assert_eq!(json, format!("{}{tail}", &core[..core.len() - 1]));
         }
     }
 
