@@ -13,6 +13,7 @@ mod scenario_file;
 mod score;
 mod simulate;
 mod table;
+mod tune;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -244,6 +245,8 @@ enum Command {
         #[arg(long, value_name = "FILE", requires = "plant_fmu")]
         plant_names: Option<PathBuf>,
     },
+    /// Tune one law's gains on a campaign file (CMA-ES with restarts; docs/scenario.md, "Tuning").
+    Tune(tune::TuneArgs),
     /// Core's metrics of a closed loop run elsewhere, from its trace (a CSV: t, h, e1 and sat(u)
     /// per sample, then a final row of t_end and e1 with u empty; `simulate --csv` writes one),
     /// printed as the JSON of `simulate --json`.
@@ -503,6 +506,7 @@ fn main() -> ExitCode {
             emit(&format!("{text}\nwrote {}, summary.txt and report.html\n", csv.display()));
             ExitCode::SUCCESS
         }
+        Command::Tune(args) => tune::main(args),
         Command::Score { trace } => {
             use std::io::Read;
             let (text, origin) = match trace.as_deref().filter(|p| p.as_os_str() != "-") {
