@@ -321,6 +321,14 @@ impl WasmSimulation {
         Ok(report.map_or(JsValue::UNDEFINED, |r| parse(&r)))
     }
 
+    /// The white-noise std per channel of y (x, y, z [m], phi, theta, psi [rad]) the run draws:
+    /// core's figures for the `sensors` classes (or their explicit std), else `noise.std`. Set
+    /// `controller.measurement_noise` to it to declare the noise the sensors have.
+    #[wasm_bindgen(getter, js_name = measurementStd)]
+    pub fn measurement_std(&self) -> Vec<f64> {
+        self.live.measurement_std().to_vec()
+    }
+
     /// Current time t_k [s].
     #[wasm_bindgen(getter)]
     pub fn time(&self) -> f64 {

@@ -176,6 +176,13 @@ impl LiveSimulation {
         Ok(Some(crate::observer_report::to_json(&self.simulation.controller().observer_report(h))))
     }
 
+    /// The white-noise std per channel of y the run draws [m, rad] (core's
+    /// `Scenario::measurement_noise`: the `[sensors]` classes or their explicit std, else
+    /// `[noise]`): what `controller.measurement_noise` declares when the designer knows it.
+    pub fn measurement_std(&self) -> [f64; 6] {
+        self.scenario().measurement_noise().std
+    }
+
     /// Sample time and RK4 step [s].
     pub fn set_dt(&mut self, dt: f64) -> Result<(), String> {
         let mut s = *self.scenario();
@@ -551,6 +558,7 @@ mod tests {
             assert!(m.rms_pos > 0.0 && m.rms_att > 0.0);
             let json: serde_json::Value = serde_json::from_str(&live.metrics_json()).unwrap();
             assert_eq!((json["rms_pos"].as_f64(), json["rms_att"].as_f64()), (Some(m.rms_pos), Some(m.rms_att)));
+            assert_eq!(live.measurement_std(), [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017], "core's classes");
             let report: serde_json::Value =
                 serde_json::from_str(&live.observer_report_json(Some(0.1)).unwrap().unwrap()).unwrap();
             assert_eq!(report["declared"][0], declared);
