@@ -53,11 +53,11 @@ impl Distribution {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Criteria {
-    /// |zeta_e| must stay below this [m] ...
+    /// |zeta_e| must stay below this \[m\] ...
     pub max_position_error: f64,
-    /// ... after this time [s].
+    /// ... after this time \[s\].
     pub after: f64,
-    /// A case whose |zeta_e| exceeds this [m] is stopped as diverged.
+    /// A case whose |zeta_e| exceeds this \[m\] is stopped as diverged.
     pub divergence: f64,
 }
 
@@ -74,7 +74,7 @@ impl Default for Criteria {
 pub struct Setup {
     /// Measurement mode.
     pub measurement: Measurement,
-    /// Sample time [s].
+    /// Sample time \[s\].
     pub dt: f64,
     /// Observer of a sampled setup (absent: the base scenario's `controller.observer`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -111,7 +111,7 @@ pub struct CampaignConfig {
     /// Measurement modes to draw from (absent: continuous); not with `setups`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub measurements: Option<Vec<Measurement>>,
-    /// Sample times to draw from [s] (absent: 1 ms); not with `setups`.
+    /// Sample times to draw from \[s\] (absent: 1 ms); not with `setups`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dts: Option<Vec<f64>>,
     /// Controller setups to draw from (uniformly), instead of `measurements` and `dts`.

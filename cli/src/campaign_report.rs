@@ -20,7 +20,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 pub struct Throughput {
     /// Cases run (not those reused from an earlier, interrupted run).
     pub cases: usize,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub seconds: f64,
     /// What ran them ("2 threads", "2 Dask workers").
     pub on: String,

@@ -51,7 +51,7 @@ pub struct Outcome {
 pub trait Stepper {
     /// True once the scenario's duration is covered.
     fn is_finished(&self) -> bool;
-    /// Current time t_k [s].
+    /// Current time t_k \[s\].
     fn time(&self) -> f64;
     /// Up to `n` more steps, passing (t_k, e1_k) of each to `sink`; a refused step says why.
     fn run_steps(&mut self, n: u64, sink: &mut dyn FnMut(f64, &Vector6)) -> Result<u64, String>;

@@ -9,11 +9,11 @@ use plotters::prelude::*;
 use std::path::Path;
 use strato_core::{Law, Metrics, ObserverKind, Scenario, StepError};
 
-/// Sample rates of the sweep [Hz] (the figure).
+/// Sample rates of the sweep \[Hz\] (the figure).
 pub const RATES_HZ: [f64; 10] = [5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0];
-/// Rates of the table [Hz].
+/// Rates of the table \[Hz\].
 pub const TABLE_RATES_HZ: [f64; 3] = [1000.0, 100.0, 10.0];
-/// Rate whose runs are also written as CSV [Hz] (what a flight computer runs).
+/// Rate whose runs are also written as CSV \[Hz\] (what a flight computer runs).
 pub const CSV_RATE_HZ: f64 = 100.0;
 /// The figure's file and caption.
 pub const FIGURE: (&str, &str) = (
@@ -34,7 +34,7 @@ pub struct Finished {
 /// A run that core refused.
 #[derive(Debug, Clone, Copy)]
 pub struct Refused {
-    /// Time of the refused step [s].
+    /// Time of the refused step \[s\].
     pub t: f64,
     /// Why.
     pub error: StepError,
@@ -195,7 +195,7 @@ impl Sweep {
         }
     }
 
-    /// The slowest rate from which every faster rate of the sweep finished below `limit` [m].
+    /// The slowest rate from which every faster rate of the sweep finished below `limit` \[m\].
     fn below_from(&self, law: Law, o: ObserverKind, limit: f64) -> Option<f64> {
         let mut from = None;
         for &rate in RATES_HZ.iter().rev() {

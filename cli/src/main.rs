@@ -118,6 +118,8 @@ fn ranges(indices: &[u64]) -> String {
     out
 }
 
+// The doc comments are clap's help text, where units are written as `[s]`, not as links.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Subcommand)]
 enum Command {
     /// The paper's scenario: Table 2 (continuous), the "As deployed" table and figure (sampled, both

@@ -15,13 +15,13 @@ use strato_core::{Law, Measurement, ObserverKind, Scenario, Simulation};
 
 /// Options of `strato paper`.
 pub struct PaperOptions {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
-    /// Step of the continuous analysis [s].
+    /// Step of the continuous analysis \[s\].
     pub dt: f64,
     /// Output folder.
     pub out: PathBuf,
-    /// CSV row interval [s] (0 = every step).
+    /// CSV row interval \[s\] (0 = every step).
     pub csv_interval: f64,
     /// Observers of the sampled runs.
     pub observers: Vec<ObserverKind>,
@@ -38,7 +38,7 @@ pub struct Job {
     pub measurement: Measurement,
     /// Observer (sampled runs; continuous ones integrate the paper's ESO).
     pub observer: ObserverKind,
-    /// Sample time [s].
+    /// Sample time \[s\].
     pub dt: f64,
     /// Write a CSV of this run.
     pub csv: bool,

@@ -5,7 +5,7 @@ use strato_core::schema::{self, Kind, Parameter};
 use strato_core::Scenario;
 
 /// Units (and a word of meaning) per `section.key`, for the comments of `--print-default`; the
-/// keys of [controller] and [model] are commented from core's parameter table instead.
+/// keys of \[controller\] and \[model\] are commented from core's parameter table instead.
 const UNITS: &[(&str, &str)] = &[
     ("duration", "s, simulated time"),
     ("dt", "s, sample time and RK4 step"),
