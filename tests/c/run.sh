@@ -104,8 +104,9 @@ for law in bnftsmc bsmc; do
   for observer in discrete eso; do
     x86="$out/x86_100hz_${law}_$observer.json"
     "$out/closed_loop_static" 200 $law 0.01 $observer > "$x86"
-    kinds="static fma"
-    # The shared library once (it is the same code as the static one).
+    # Emulated runs are slow: the static library for every law and observer proves the bits;
+    # the FMA-contracted C side and the shared library (the same library code) once each.
+    kinds="static"
     [ "$law/$observer" = bnftsmc/discrete ] && kinds="static fma shared"
     for kind in $kinds; do
       arm="$out/a64_${kind}_100hz_${law}_$observer.json"
