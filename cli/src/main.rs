@@ -8,6 +8,7 @@ mod deployed;
 mod figures;
 mod fmi2;
 mod paper;
+mod real_sensors;
 mod report;
 mod scenario_file;
 mod score;

@@ -244,6 +244,8 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     bar.set_prefix("strato paper");
     let started = std::time::Instant::now();
     let mut results = run_all(&base, &jobs, Some((&opts.out, opts.csv_interval)), &bar)?;
+    bar.set_prefix("strato paper: with real sensors");
+    let sensors = crate::real_sensors::run(&base);
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
@@ -269,6 +271,7 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     text += &sweep.table();
     let statement = sweep.statement();
     text += &format!("\n{}\n", statement.join("\n"));
+    text += &format!("\n{}", sensors.table());
 
     let traces: Vec<Trace> = continuous.iter_mut().filter_map(|r| r.trace.take()).collect();
     let cfg = base.controller;
@@ -277,13 +280,17 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     let (file, caption) = deployed::FIGURE;
     sweep.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
     figs.push((file.to_string(), caption.to_string()));
+    let deployed_file = file;
+    let (file, caption) = crate::real_sensors::FIGURE;
+    sensors.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
+    figs.push((file.to_string(), caption.to_string()));
     let report_path = opts.out.join("report.html");
-    std::fs::write(&report_path, report::html(&text, &figs, &[(file.to_string(), statement)]))
+    std::fs::write(&report_path, report::html(&text, &figs, &[(deployed_file.to_string(), statement)]))
         .map_err(|e| format!("{}: {e}", report_path.display()))?;
     let csvs = jobs.iter().filter(|j| j.csv).count();
     text += &format!(
         "\n{} runs in {elapsed:.1} s on {} threads. Wrote {csvs} CSVs, {} figures and {} into {}\n",
-        jobs.len(),
+        jobs.len() as u64 + sensors.runs(),
         rayon::current_num_threads(),
         figs.len(),
         report_path.file_name().and_then(|f| f.to_str()).unwrap_or("report.html"),
