@@ -33,13 +33,17 @@
  *     and write nothing. strato_*_config_size() give the library's sizes.
  *   - A config struct's fields change only together with its size (padding added if need be)
  *     and its layout version, so a program and a library built from headers of different
- *     versions refuse each other instead of reading garbage. Version 2 of strato_controller_config (this header) added
- *     `size`, `observer` and `omega_o`; version 2 of strato_airship_config added `size`.
+ *     versions refuse each other instead of reading garbage. Version 3 of strato_controller_config
+ *     (this header) added `measurement_noise`, `disturbance_rate` and `error_source`; version 2
+ *     had added `size`, `observer` and `omega_o`. Version 2 of strato_airship_config added `size`.
  *   - Storage for strato_*_init is checked by its size argument: a STRATO_*_STORAGE_SIZE from
  *     another header that is too small for this library is refused with
  *     STRATO_STATUS_BAD_STORAGE.
+ *   - strato_observer_gains is written by a call that takes its size (sizeof *out), refused with
+ *     STRATO_STATUS_VERSION_MISMATCH when it is not the library's.
  *   - The other structs (strato_config_error, strato_metrics, strato_model_params) change only
- *     with STRATO_VERSION_MAJOR: compare it with strato_version() when loading the library.
+ *     with the library's version (STRATO_VERSION_MAJOR; while it is 0, STRATO_VERSION_MINOR):
+ *     compare it with strato_version() when loading the library.
  *
  * Units: fields are SI; "[1]" marks a dimensionless quantity.
  */
@@ -96,11 +100,28 @@
 #define STRATO_AIRSHIP_STORAGE_WORDS (STRATO_AIRSHIP_STORAGE_SIZE / 8)
 
 /**
+ * `fresh_mask` bit: the position group of y (x, y, z) is a new measurement at this sample (a
+ * GNSS fix).
+ */
+#define STRATO_FRESH_POSITION 1
+
+/**
+ * `fresh_mask` bit: the attitude group of y (phi, theta, psi) is a new measurement (an AHRS
+ * output).
+ */
+#define STRATO_FRESH_ATTITUDE 2
+
+/**
+ * `fresh_mask`: both groups new, what strato_controller_step and _step_at assume.
+ */
+#define STRATO_FRESH_ALL (STRATO_FRESH_POSITION | STRATO_FRESH_ATTITUDE)
+
+/**
  * Bytes of caller storage that hold one controller on every supported target (a static buffer
  * for `strato_controller_init`; `strato_controller_storage_size()` gives this target's exact
  * need, which is at most this).
  */
-#define STRATO_CONTROLLER_STORAGE_SIZE 4608
+#define STRATO_CONTROLLER_STORAGE_SIZE 5120
 
 /**
  * `STRATO_CONTROLLER_STORAGE_SIZE` in 8-byte words.
@@ -108,10 +129,13 @@
 #define STRATO_CONTROLLER_STORAGE_WORDS (STRATO_CONTROLLER_STORAGE_SIZE / 8)
 
 /**
- * Major version of the layout of `strato_controller_config`. Version 2 (this header) added the
- * leading `size` field, `observer` and `omega_o`; version 1 (libstrato 0.1.0) is refused.
+ * Major version of the layout of `strato_controller_config`. Version 3 (this header) added
+ * `measurement_noise` and `disturbance_rate` after `omega_o`, and `error_source` after
+ * `switching`; version 2 had added the leading
+ * `size` field, `observer` and `omega_o`. Configs of versions 1 and 2 are refused
+ * (`STRATO_STATUS_VERSION_MISMATCH`).
  */
-#define STRATO_CONTROLLER_CONFIG_VERSION 2
+#define STRATO_CONTROLLER_CONFIG_VERSION 3
 
 /**
  * `law`: the paper's BNFTSMC with anti-windup (the default).
@@ -149,6 +173,17 @@
  * `switching`: tanh(s / boundary_layer).
  */
 #define STRATO_SWITCHING_TANH 3
+
+/**
+ * `error_source`: e1 = y - x1_d, from the measurement (the paper's law, the default).
+ */
+#define STRATO_ERROR_SOURCE_MEASUREMENT 1
+
+/**
+ * `error_source`: e1 = x1_hat - x1_d, from the observer's corrected estimate (filters sensor
+ * noise; docs/control.md, "Why BNFTSMC amplifies noise").
+ */
+#define STRATO_ERROR_SOURCE_ESTIMATE 2
 
 /**
  * `reference_source`: the paper's helix with the parameters in `helix` (the default).
@@ -247,6 +282,12 @@ typedef enum strato_status {
      * `strato_*_storage_size()` or not aligned to `STRATO_STORAGE_ALIGN`.
      */
     STRATO_STATUS_BAD_STORAGE = 11,
+    /**
+     * An argument that is not a number has a value the call does not define: a freshness mask
+     * with bits other than `STRATO_FRESH_POSITION` and `STRATO_FRESH_ATTITUDE`. The
+     * `last_error` of the handle names the argument and its value.
+     */
+    STRATO_STATUS_INVALID_ARGUMENT = 12,
     /**
      * A bug inside the library was caught at the boundary; free the handle involved. Only the
      * hosted library returns it: the bare-metal library traps on a panic instead.
@@ -467,7 +508,7 @@ typedef struct strato_helix {
 /**
  * Everything a controller is built from. Start from `strato_controller_config_default(&cfg,
  * sizeof cfg)` and change what you need; arrays are per channel (x, y, z, phi, theta, psi).
- * Layout version 2 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with version 1.
+ * Layout version 3 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with versions 1 and 2.
  */
 typedef struct strato_controller_config {
     /**
@@ -493,6 +534,21 @@ typedef struct strato_controller_config {
      * (docs/control.md).
      */
     double omega_o[6];
+    /**
+     * Declared measurement noise std of y (0 = not declared: omega_o sets the gains; > 0: the
+     * discrete observer's steady-state Kalman gains), per channel [m, m, m, rad, rad, rad].
+     * Allowed: >= 0 and finite. Default: 0 on every channel. Set it from the sensors'
+     * datasheets (docs/control.md, "Declared measurement noise");
+     * strato_controller_observer_gains shows the gains it gives.
+     */
+    double measurement_noise[6];
+    /**
+     * Rate of change of the lumped disturbance D (random-walk intensity q of the Kalman gains),
+     * per channel [m/s2.5, m/s2.5, m/s2.5, rad/s2.5, rad/s2.5, rad/s2.5]. Allowed:
+     * disturbance_rate > 0 (and finite). Default: 0.04, 0.04, 0.04, 0.0008, 0.0008, 0.0008.
+     * Used only on channels with a declared measurement_noise.
+     */
+    double disturbance_rate[6];
     /**
      * ESO scaling gain l [1]. Allowed: l > 0. Default: 10.
      */
@@ -553,6 +609,12 @@ typedef struct strato_controller_config {
      */
     int32_t switching;
     /**
+     * What the tracking error e1 is formed from: 1 = the measurement y (the paper's), 2 = the
+     * observer's estimate x1_hat (filters sensor noise). Allowed: 1 (measurement) or 2
+     * (estimate). Default: 1 (measurement). Macros: STRATO_ERROR_SOURCE_MEASUREMENT, _ESTIMATE.
+     */
+    int32_t error_source;
+    /**
      * Boundary layer eps of sat/tanh switching [1]. Allowed: finite, and boundary_layer > 0 unless
      * switching = sign. Default: 0.05.
      */
@@ -602,6 +664,54 @@ typedef struct strato_controller_config {
 } strato_controller_config;
 
 /**
+ * The discrete observer's effective correction gains at one sample time and the poles of each
+ * channel's error system e+ = (I - K H) A e+ (docs/control.md): on a channel with a declared
+ * `measurement_noise` the steady-state Kalman gains, elsewhere the triple pole of `omega_o`.
+ * Arrays are per channel (x, y, z, phi, theta, psi); poles three per channel. Filled by
+ * `strato_controller_observer_gains`.
+ */
+typedef struct strato_observer_gains {
+    /**
+     * The sample time T the gains are for [s].
+     */
+    double sample_time;
+    /**
+     * The controller's observer (STRATO_OBSERVER_DISCRETE or STRATO_OBSERVER_ESO). With the ESO
+     * these are the gains the discrete observer would use; the controller does not use them.
+     */
+    int32_t observer;
+    /**
+     * 1 on a channel whose gains are the Kalman gains of a declared measurement_noise, else 0.
+     */
+    int32_t declared[6];
+    /**
+     * Position gain L1 [1].
+     */
+    double l1[6];
+    /**
+     * Velocity gain L2 [1/s].
+     */
+    double l2[6];
+    /**
+     * Disturbance gain L3 [1/s2].
+     */
+    double l3[6];
+    /**
+     * Real parts of the three discrete poles z of each channel (|z| < 1: stable).
+     */
+    double pole_re[6][3];
+    /**
+     * Imaginary parts of the poles.
+     */
+    double pole_im[6][3];
+    /**
+     * The equivalent continuous-time rate of each pole, -ln|z| / T [rad/s]: omega_o for the
+     * triple pole of omega_o; INFINITY for a pole at 0 (deadbeat).
+     */
+    double pole_rate[6][3];
+} strato_observer_gains;
+
+/**
  * The metrics of one run (the keys of `strato simulate --json`).
  */
 typedef struct strato_metrics {
@@ -649,6 +759,16 @@ typedef struct strato_metrics {
      * Total variation of sat(u) per second, per channel.
      */
     double tv_u[6];
+    /**
+     * RMS of |zeta_e| over the samples with t >= the accumulator's rms_from [m] (0 when there
+     * are none): with noisy sensors, the error the final error is one noisy sample of.
+     * `strato simulate` takes it over the second half (rms_from = duration / 2).
+     */
+    double rms_pos;
+    /**
+     * RMS of |gamma_e| over the same samples [rad].
+     */
+    double rms_att;
 } strato_metrics;
 
 /**
@@ -685,7 +805,7 @@ typedef struct strato_metrics_storage {
 /**
  * Every status, in the order of their values.
  */
-#define strato_status_ALL { strato_status_Ok, strato_status_NullArgument, strato_status_InvalidConfig, strato_status_NonFiniteInput, strato_status_SingularAttitude, strato_status_InvalidStep, strato_status_Diverged, strato_status_UnknownName, strato_status_NoSample, strato_status_ReferenceNotExternal, strato_status_VersionMismatch, strato_status_BadStorage, strato_status_Panic, }
+#define strato_status_ALL { strato_status_Ok, strato_status_NullArgument, strato_status_InvalidConfig, strato_status_NonFiniteInput, strato_status_SingularAttitude, strato_status_InvalidStep, strato_status_Diverged, strato_status_UnknownName, strato_status_NoSample, strato_status_ReferenceNotExternal, strato_status_VersionMismatch, strato_status_BadStorage, strato_status_InvalidArgument, strato_status_Panic, }
 
 #ifdef __cplusplus
 extern "C" {
@@ -946,6 +1066,49 @@ enum strato_status strato_controller_step_at(struct strato_controller *c,
                                              double *u_out);
 
 /**
+ * `strato_controller_step` for sensors that do not give a new measurement at every sample (a
+ * 10 Hz GNSS under a 100 Hz loop, an outage): `fresh_mask` says which groups of `y` are new
+ * measurements at this sample (`STRATO_FRESH_POSITION`, `STRATO_FRESH_ATTITUDE`, both =
+ * `STRATO_FRESH_ALL`, or 0 for none). The observer corrects only the fresh groups, with the gains
+ * of the time since that group's last correction, and predicts the others; the a-priori
+ * estimate stands in for a stale group's y in the law, so the values passed for a stale group
+ * are not used (pass the last measurement; they must still be finite). A position that is
+ * not fresh never restarts the controller. With `STRATO_FRESH_ALL` this is exactly
+ * strato_controller_step. `STRATO_STATUS_INVALID_ARGUMENT` (nothing changed,
+ * strato_controller_last_error names the mask) when `fresh_mask` has any other bit. Otherwise
+ * as `strato_controller_step`.
+ *
+ * Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE, DIVERGED, INVALID_ARGUMENT.
+ *
+ * # Safety
+ * `c` is NULL or a live handle; `y` is NULL or 6 readable doubles; `u_out` is NULL or 6
+ * writable doubles.
+ */
+enum strato_status strato_controller_step_fresh(struct strato_controller *c,
+                                                double t,
+                                                const double *y,
+                                                uint32_t fresh_mask,
+                                                double *u_out);
+
+/**
+ * `strato_controller_step_fresh` held for `dt` seconds, as `strato_controller_step_at`: a
+ * jittered loop with sensors of their own rates.
+ *
+ * Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE, INVALID_STEP, DIVERGED,
+ * INVALID_ARGUMENT.
+ *
+ * # Safety
+ * `c` is NULL or a live handle; `y` is NULL or 6 readable doubles; `u_out` is NULL or 6
+ * writable doubles.
+ */
+enum strato_status strato_controller_step_fresh_at(struct strato_controller *c,
+                                                   double t,
+                                                   double dt,
+                                                   const double *y,
+                                                   uint32_t fresh_mask,
+                                                   double *u_out);
+
+/**
  * The tracking error e1 = y - x1_d(t) (yaw wrapped) at (t, y), without changing anything:
  * e.g. the final error after the last step.
  *
@@ -1107,6 +1270,26 @@ enum strato_status strato_controller_last_error(const struct strato_controller *
                                                 size_t len);
 
 /**
+ * Writes to `out` the observer's gains at sample time `sample_time` [s] and the poles they
+ * give, per channel (see strato_observer_gains): e.g. at cfg.sample_time, or at 0.1 s for the
+ * position group of a 10 Hz GNSS under strato_controller_step_fresh (its corrections come
+ * every 0.1 s). Pass `size = sizeof *out`: `STRATO_STATUS_VERSION_MISMATCH` (nothing written)
+ * when that is not this library's size of the struct. `STRATO_STATUS_INVALID_STEP` unless
+ * sample_time > 0 and finite (and long enough that the gains are finite). Changes nothing;
+ * allocates nothing, but solves a Riccati equation per declared channel: call it at
+ * configuration, not in the loop.
+ *
+ * Statuses: OK, NULL_ARGUMENT, VERSION_MISMATCH, INVALID_STEP.
+ *
+ * # Safety
+ * `c` is NULL or a live handle; `out` is NULL or `size` writable bytes.
+ */
+enum strato_status strato_controller_observer_gains(const struct strato_controller *c,
+                                                    double sample_time,
+                                                    struct strato_observer_gains *out,
+                                                    size_t size);
+
+/**
  * Fills `out` with the spec's defaults: BNFTSMC, the discrete observer with omega_o = 20 rad/s
  * on every channel, paper gains and limits, the strato80 nominal model, the paper's helix,
  * sample_time = max_step = 1e-3 s, and `size`. Pass `size = sizeof *out`:
@@ -1129,7 +1312,8 @@ size_t strato_controller_config_size(void);
 
 #if defined(STRATO_STD)
 /**
- * A new accumulator for samples `dt` seconds apart, on the heap (hosted library only).
+ * A new accumulator for samples `dt` seconds apart, on the heap (hosted library only); its
+ * rms_pos and rms_att are over the whole run (strato_metrics_new_rms_from chooses the start).
  * `STRATO_STATUS_INVALID_STEP` unless dt > 0 and finite.
  *
  * Statuses: OK, NULL_ARGUMENT, INVALID_STEP.
@@ -1140,9 +1324,26 @@ size_t strato_controller_config_size(void);
 enum strato_status strato_metrics_new(double dt, struct strato_metrics_accumulator **out);
 #endif
 
+#if defined(STRATO_STD)
+/**
+ * `strato_metrics_new` whose rms_pos and rms_att count only the samples at t >= `rms_from`
+ * [s]: `rms_from = duration / 2` gives the second half of a run, as `strato simulate` reports
+ * it. `STRATO_STATUS_NON_FINITE_INPUT` unless rms_from is finite (any finite value; <= 0 is the
+ * whole run).
+ *
+ * Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, INVALID_STEP.
+ *
+ * # Safety
+ * `out` is NULL or writable.
+ */
+enum strato_status strato_metrics_new_rms_from(double dt,
+                                               double rms_from,
+                                               struct strato_metrics_accumulator **out);
+#endif
+
 /**
  * A new accumulator in `size` bytes of the caller's `storage`, allocating nothing (see
- * strato_controller_init). `STRATO_STATUS_BAD_STORAGE` unless `size >=
+ * strato_controller_init); RMS errors over the whole run, as strato_metrics_new. `STRATO_STATUS_BAD_STORAGE` unless `size >=
  * strato_metrics_storage_size()` and `storage` is aligned to `STRATO_STORAGE_ALIGN`;
  * `STRATO_STATUS_INVALID_STEP` unless dt > 0 and finite.
  *
@@ -1156,6 +1357,21 @@ enum strato_status strato_metrics_init(void *storage,
                                        size_t size,
                                        double dt,
                                        struct strato_metrics_accumulator **out);
+
+/**
+ * `strato_metrics_init` with the start of the RMS errors, as strato_metrics_new_rms_from.
+ *
+ * Statuses: OK, NULL_ARGUMENT, BAD_STORAGE, NON_FINITE_INPUT, INVALID_STEP.
+ *
+ * # Safety
+ * `storage` is NULL or `size` writable bytes that nothing else uses while the handle lives;
+ * `out` is NULL or writable.
+ */
+enum strato_status strato_metrics_init_rms_from(void *storage,
+                                                size_t size,
+                                                double dt,
+                                                double rms_from,
+                                                struct strato_metrics_accumulator **out);
 
 /**
  * The bytes of storage `strato_metrics_init` needs on this target (at most

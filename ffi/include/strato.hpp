@@ -44,6 +44,7 @@ using ControllerConfig = strato_controller_config;
 using AirshipConfig = strato_airship_config;
 using ConfigError = strato_config_error;
 using MetricsResult = strato_metrics;
+using ObserverGains = strato_observer_gains;
 /// Room for any message of last_error (256 bytes always suffice) and sampling_advice (512).
 using ErrorText = std::array<char, 256>;
 using AdviceText = std::array<char, 512>;
@@ -217,6 +218,19 @@ public:
     Status step_at(double t, double dt, const Vec6 &y, Vec6 &u) STRATO_HPP_NOEXCEPT {
         return refused(strato_controller_step_at(raw_, t, dt, y.data(), u.data()));
     }
+    /// One sample where only the groups of `fresh_mask` (STRATO_FRESH_POSITION,
+    /// STRATO_FRESH_ATTITUDE) are new measurements: a GNSS slower than the loop, an outage.
+    Status step_fresh(double t, const Vec6 &y, uint32_t fresh_mask, Vec6 &u) STRATO_HPP_NOEXCEPT {
+        return refused(strato_controller_step_fresh(raw_, t, y.data(), fresh_mask, u.data()));
+    }
+    /// step_fresh held for dt.
+    Status step_fresh_at(double t, double dt, const Vec6 &y, uint32_t fresh_mask, Vec6 &u) STRATO_HPP_NOEXCEPT {
+        return refused(strato_controller_step_fresh_at(raw_, t, dt, y.data(), fresh_mask, u.data()));
+    }
+    /// The observer's gains and poles per channel at sample time T (call it at configuration).
+    Status observer_gains(double sample_time, ObserverGains &out) const STRATO_HPP_NOEXCEPT {
+        return detail::check(strato_controller_observer_gains(raw_, sample_time, &out, sizeof out));
+    }
     Status reset() STRATO_HPP_NOEXCEPT { return detail::check(strato_controller_reset(raw_)); }
     Status tracking_error(double t, const Vec6 &y, Vec6 &e) const STRATO_HPP_NOEXCEPT {
         return detail::check(strato_controller_tracking_error(raw_, t, y.data(), e.data()));
@@ -295,17 +309,23 @@ public:
     Metrics() noexcept = default;
 
 #ifdef STRATO_STD
-    static Status create(double dt, Metrics &out) STRATO_HPP_NOEXCEPT {
-        return detail::check(adopt(out, [&](strato_metrics_accumulator **raw) noexcept { return strato_metrics_new(dt, raw); }));
+    /// Samples dt apart; rms_pos and rms_att count the samples at t >= rms_from (0: the whole
+    /// run; duration / 2: the second half, as `strato simulate` reports them).
+    static Status create(double dt, Metrics &out, double rms_from = 0.0) STRATO_HPP_NOEXCEPT {
+        return detail::check(adopt(out, [&](strato_metrics_accumulator **raw) noexcept {
+            return strato_metrics_new_rms_from(dt, rms_from, raw);
+        }));
     }
 #if STRATO_HPP_EXCEPTIONS
-    explicit Metrics(double dt) { (void)create(dt, *this); }
+    explicit Metrics(double dt, double rms_from = 0.0) { (void)create(dt, *this, rms_from); }
 #endif
 #endif
 
-    static Status create_in(void *storage, std::size_t size, double dt, Metrics &out) STRATO_HPP_NOEXCEPT {
-        return detail::check(
-            adopt(out, [&](strato_metrics_accumulator **raw) noexcept { return strato_metrics_init(storage, size, dt, raw); }));
+    static Status create_in(void *storage, std::size_t size, double dt, Metrics &out, double rms_from = 0.0)
+        STRATO_HPP_NOEXCEPT {
+        return detail::check(adopt(out, [&](strato_metrics_accumulator **raw) noexcept {
+            return strato_metrics_init_rms_from(storage, size, dt, rms_from, raw);
+        }));
     }
 
     Status record(double t, const Vec6 &e1, const Vec6 &u) STRATO_HPP_NOEXCEPT {

@@ -229,7 +229,7 @@ macro_rules! plain_output {
         }
     )*};
 }
-plain_output!(f64, i32, crate::metrics::strato_metrics);
+plain_output!(f64, i32, crate::metrics::strato_metrics, crate::controller::strato_observer_gains);
 
 /// Writes `value` to `out` if it is one; the status of the outcome.
 ///

@@ -11,9 +11,18 @@ use crate::status::strato_status;
 use core::ffi::{c_char, c_void};
 use strato_core::discrete_observer::MAX_SAMPLE_TIME;
 use strato_core::{
-    ConfigError, ObserverKind, ReferencePoint, ReferenceSource, SampledReference, StepError, TrackingController,
-    Vector6,
+    ConfigError, Freshness, ObserverKind, ObserverReport, ReferencePoint, ReferenceSource, SampledReference, StepError,
+    TrackingController, Vector6,
 };
+
+/// `fresh_mask` bit: the position group of y (x, y, z) is a new measurement at this sample (a
+/// GNSS fix).
+pub const STRATO_FRESH_POSITION: u32 = 1;
+/// `fresh_mask` bit: the attitude group of y (phi, theta, psi) is a new measurement (an AHRS
+/// output).
+pub const STRATO_FRESH_ATTITUDE: u32 = 2;
+/// `fresh_mask`: both groups new, what strato_controller_step and _step_at assume.
+pub const STRATO_FRESH_ALL: u32 = STRATO_FRESH_POSITION | STRATO_FRESH_ATTITUDE;
 
 /// A running controller, opaque to C. Make one with `strato_controller_new` (on the heap) or
 /// `strato_controller_init` (in the caller's storage), release it with `strato_controller_free`.
@@ -30,7 +39,41 @@ pub(crate) struct Controller {
     /// What the accessors report of the last accepted step.
     last: Option<LastSample>,
     /// Why the last refused call was refused (for strato_controller_last_error).
-    last_error: Option<StepError>,
+    last_error: Option<Refusal>,
+}
+
+/// Why a call on a controller was refused: core's reason, or an argument the boundary refused
+/// before core saw it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Refusal {
+    Step(StepError),
+    /// A freshness mask with bits that mean nothing.
+    FreshMask(u32),
+}
+
+impl From<StepError> for Refusal {
+    fn from(e: StepError) -> Self {
+        Refusal::Step(e)
+    }
+}
+
+impl core::fmt::Display for Refusal {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Refusal::Step(e) => e.fmt(f),
+            Refusal::FreshMask(m) => write!(
+                f,
+                "invalid fresh_mask = {m:#x}: allowed a combination of STRATO_FRESH_POSITION (0x1) and \
+                 STRATO_FRESH_ATTITUDE (0x2)"
+            ),
+        }
+    }
+}
+
+/// The freshness a C mask stands for; None when it has other bits (a caller's bug, or a group a
+/// later version defines: refused rather than ignored).
+fn freshness_of(mask: u32) -> Option<Freshness> {
+    (mask & !STRATO_FRESH_ALL == 0).then(|| Freshness::from_bits(mask))
 }
 
 impl Castable for strato_controller {
@@ -40,7 +83,7 @@ impl Castable for strato_controller {
 /// Bytes of caller storage that hold one controller on every supported target (a static buffer
 /// for `strato_controller_init`; `strato_controller_storage_size()` gives this target's exact
 /// need, which is at most this).
-pub const STRATO_CONTROLLER_STORAGE_SIZE: usize = 4608;
+pub const STRATO_CONTROLLER_STORAGE_SIZE: usize = 5120;
 /// `STRATO_CONTROLLER_STORAGE_SIZE` in 8-byte words.
 pub const STRATO_CONTROLLER_STORAGE_WORDS: usize = STRATO_CONTROLLER_STORAGE_SIZE / 8;
 const _: () = assert!(handle::fits::<strato_controller>(STRATO_CONTROLLER_STORAGE_SIZE));
@@ -76,10 +119,14 @@ impl Configured for strato_controller {
 }
 
 impl Controller {
-    /// One sample at (t, y) held for h (the configured sample time if None): core's step,
-    /// nothing else.
-    fn step(&mut self, t: f64, y: &Vector6, h: Option<f64>) -> Result<Vector6, strato_status> {
-        match self.inner.step(t, y, h.unwrap_or(self.sample_time)) {
+    /// One sample at (t, y) held for h (the configured sample time if None), where only the
+    /// groups of `fresh_mask` are new measurements: core's step, nothing else.
+    fn step(&mut self, t: f64, y: &Vector6, fresh_mask: u32, h: Option<f64>) -> Result<Vector6, strato_status> {
+        let Some(fresh) = freshness_of(fresh_mask) else {
+            self.last_error = Some(Refusal::FreshMask(fresh_mask));
+            return Err(strato_status::InvalidArgument);
+        };
+        match self.inner.step_fresh(t, y, fresh, h.unwrap_or(self.sample_time)) {
             Ok(out) => {
                 self.last =
                     Some(LastSample { e1: out.e1, s: out.s, u_raw: out.u_raw, u: out.u, restarted: out.restarted });
@@ -87,7 +134,7 @@ impl Controller {
                 Ok(out.u)
             }
             Err(e) => {
-                self.last_error = Some(e);
+                self.last_error = Some(e.into());
                 Err(e.into())
             }
         }
@@ -106,7 +153,7 @@ impl Controller {
             return Err(strato_status::ReferenceNotExternal);
         }
         self.inner.set_reference(ReferenceSource::External(SampledReference { point })).map_err(|e| {
-            self.last_error = Some(e);
+            self.last_error = Some(e.into());
             e.into()
         })
     }
@@ -125,20 +172,21 @@ impl Controller {
     }
 }
 
-/// The body of both step functions (run inside their guards).
+/// The body of the four step functions (run inside their guards).
 ///
 /// # Safety
-/// As for `strato_controller_step_at`.
+/// As for `strato_controller_step_fresh_at`.
 unsafe fn step_body(
     c: *mut strato_controller,
     t: f64,
     h: Option<f64>,
     y: *const f64,
+    fresh_mask: u32,
     u_out: *mut f64,
 ) -> strato_status {
     let y = try_vec6!(y);
     // SAFETY: as the caller guarantees.
-    unsafe { handle::call(c, u_out, |c| c.step(t, &y, h)) }
+    unsafe { handle::call(c, u_out, |c| c.step(t, &y, fresh_mask, h)) }
 }
 
 /// Builds a controller from `config` on the heap (hosted library only). On success `*out` owns
@@ -252,7 +300,7 @@ pub unsafe extern "C" fn strato_controller_step(
     y: *const f64,
     u_out: *mut f64,
 ) -> strato_status {
-    boundary! { unsafe { step_body(c, t, None, y, u_out) } }
+    boundary! { unsafe { step_body(c, t, None, y, STRATO_FRESH_ALL, u_out) } }
 }
 
 /// `strato_controller_step` for a loop whose sample time varies (jitter): the sample (t, y) is
@@ -273,7 +321,56 @@ pub unsafe extern "C" fn strato_controller_step_at(
     y: *const f64,
     u_out: *mut f64,
 ) -> strato_status {
-    boundary! { unsafe { step_body(c, t, Some(dt), y, u_out) } }
+    boundary! { unsafe { step_body(c, t, Some(dt), y, STRATO_FRESH_ALL, u_out) } }
+}
+
+/// `strato_controller_step` for sensors that do not give a new measurement at every sample (a
+/// 10 Hz GNSS under a 100 Hz loop, an outage): `fresh_mask` says which groups of `y` are new
+/// measurements at this sample (`STRATO_FRESH_POSITION`, `STRATO_FRESH_ATTITUDE`, both =
+/// `STRATO_FRESH_ALL`, or 0 for none). The observer corrects only the fresh groups, with the gains
+/// of the time since that group's last correction, and predicts the others; the a-priori
+/// estimate stands in for a stale group's y in the law, so the values passed for a stale group
+/// are not used (pass the last measurement; they must still be finite). A position that is
+/// not fresh never restarts the controller. With `STRATO_FRESH_ALL` this is exactly
+/// strato_controller_step. `STRATO_STATUS_INVALID_ARGUMENT` (nothing changed,
+/// strato_controller_last_error names the mask) when `fresh_mask` has any other bit. Otherwise
+/// as `strato_controller_step`.
+///
+/// Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE, DIVERGED, INVALID_ARGUMENT.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `y` is NULL or 6 readable doubles; `u_out` is NULL or 6
+/// writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_step_fresh(
+    c: *mut strato_controller,
+    t: f64,
+    y: *const f64,
+    fresh_mask: u32,
+    u_out: *mut f64,
+) -> strato_status {
+    boundary! { unsafe { step_body(c, t, None, y, fresh_mask, u_out) } }
+}
+
+/// `strato_controller_step_fresh` held for `dt` seconds, as `strato_controller_step_at`: a
+/// jittered loop with sensors of their own rates.
+///
+/// Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE, INVALID_STEP, DIVERGED,
+/// INVALID_ARGUMENT.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `y` is NULL or 6 readable doubles; `u_out` is NULL or 6
+/// writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_step_fresh_at(
+    c: *mut strato_controller,
+    t: f64,
+    dt: f64,
+    y: *const f64,
+    fresh_mask: u32,
+    u_out: *mut f64,
+) -> strato_status {
+    boundary! { unsafe { step_body(c, t, Some(dt), y, fresh_mask, u_out) } }
 }
 
 /// The tracking error e1 = y - x1_d(t) (yaw wrapped) at (t, y), without changing anything:
@@ -475,4 +572,100 @@ pub unsafe extern "C" fn strato_controller_last_error(
     len: usize,
 ) -> strato_status {
     boundary! { unsafe { handle::query_text::<_, _, 256>(c, buf, len, |c| Ok(c.last_error)) } }
+}
+
+/// The discrete observer's effective correction gains at one sample time and the poles of each
+/// channel's error system e+ = (I - K H) A e+ (docs/control.md): on a channel with a declared
+/// `measurement_noise` the steady-state Kalman gains, elsewhere the triple pole of `omega_o`.
+/// Arrays are per channel (x, y, z, phi, theta, psi); poles three per channel. Filled by
+/// `strato_controller_observer_gains`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct strato_observer_gains {
+    /// The sample time T the gains are for [s].
+    pub sample_time: f64,
+    /// The controller's observer (STRATO_OBSERVER_DISCRETE or STRATO_OBSERVER_ESO). With the ESO
+    /// these are the gains the discrete observer would use; the controller does not use them.
+    pub observer: i32,
+    /// 1 on a channel whose gains are the Kalman gains of a declared measurement_noise, else 0.
+    pub declared: [i32; 6],
+    /// Position gain L1 [1].
+    pub l1: [f64; 6],
+    /// Velocity gain L2 [1/s].
+    pub l2: [f64; 6],
+    /// Disturbance gain L3 [1/s2].
+    pub l3: [f64; 6],
+    /// Real parts of the three discrete poles z of each channel (|z| < 1: stable).
+    pub pole_re: [[f64; 3]; 6],
+    /// Imaginary parts of the poles.
+    pub pole_im: [[f64; 3]; 6],
+    /// The equivalent continuous-time rate of each pole, -ln|z| / T [rad/s]: omega_o for the
+    /// triple pole of omega_o; INFINITY for a pole at 0 (deadbeat).
+    pub pole_rate: [[f64; 3]; 6],
+}
+
+impl strato_observer_gains {
+    /// Core's report as the C struct; None when a gain or a pole is not finite (a T so short
+    /// that the gains overflow).
+    fn of(report: &ObserverReport, observer: ObserverKind) -> Option<Self> {
+        let t = report.sample_time;
+        let g = &report.gains;
+        let poles = |f: &dyn Fn(&strato_core::kalman::Pole) -> f64| {
+            core::array::from_fn(|i| core::array::from_fn(|j| f(&report.poles[i][j])))
+        };
+        let out = Self {
+            sample_time: t,
+            observer: match observer {
+                ObserverKind::Eso => crate::controller_config::STRATO_OBSERVER_ESO,
+                ObserverKind::Discrete => crate::controller_config::STRATO_OBSERVER_DISCRETE,
+            },
+            declared: report.declared.map(i32::from),
+            l1: g.l1.into(),
+            l2: g.l2.into(),
+            l3: g.l3.into(),
+            pole_re: poles(&|p| p.re),
+            pole_im: poles(&|p| p.im),
+            pole_rate: poles(&|p| p.rate(t)),
+        };
+        let finite = [out.l1, out.l2, out.l3].iter().flatten().all(|x| x.is_finite())
+            && [out.pole_re, out.pole_im].iter().flatten().flatten().all(|x| x.is_finite());
+        finite.then_some(out)
+    }
+}
+
+/// Writes to `out` the observer's gains at sample time `sample_time` [s] and the poles they
+/// give, per channel (see strato_observer_gains): e.g. at cfg.sample_time, or at 0.1 s for the
+/// position group of a 10 Hz GNSS under strato_controller_step_fresh (its corrections come
+/// every 0.1 s). Pass `size = sizeof *out`: `STRATO_STATUS_VERSION_MISMATCH` (nothing written)
+/// when that is not this library's size of the struct. `STRATO_STATUS_INVALID_STEP` unless
+/// sample_time > 0 and finite (and long enough that the gains are finite). Changes nothing;
+/// allocates nothing, but solves a Riccati equation per declared channel: call it at
+/// configuration, not in the loop.
+///
+/// Statuses: OK, NULL_ARGUMENT, VERSION_MISMATCH, INVALID_STEP.
+///
+/// # Safety
+/// `c` is NULL or a live handle; `out` is NULL or `size` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn strato_controller_observer_gains(
+    c: *const strato_controller,
+    sample_time: f64,
+    out: *mut strato_observer_gains,
+    size: usize,
+) -> strato_status {
+    boundary! {
+        let read = |c: &Controller| {
+            if size != core::mem::size_of::<strato_observer_gains>() {
+                return Err(strato_status::VersionMismatch);
+            }
+            if !(sample_time > 0.0 && sample_time.is_finite()) {
+                return Err(strato_status::InvalidStep);
+            }
+            let report = c.inner.observer_report(sample_time);
+            strato_observer_gains::of(&report, c.inner.config().observer).ok_or(strato_status::InvalidStep)
+        };
+        // SAFETY: c and out as the caller guarantees (out is written only when size matched).
+        unsafe { handle::query(c, out, read) }
+    }
 }

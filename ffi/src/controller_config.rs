@@ -9,9 +9,12 @@ use crate::status::strato_status;
 use strato_core::schema;
 use strato_core::{ConfigError, ControllerConfig, Helix, ReferenceSource, SampledReference};
 
-/// Major version of the layout of `strato_controller_config`. Version 2 (this header) added the
-/// leading `size` field, `observer` and `omega_o`; version 1 (libstrato 0.1.0) is refused.
-pub const STRATO_CONTROLLER_CONFIG_VERSION: u32 = 2;
+/// Major version of the layout of `strato_controller_config`. Version 3 (this header) added
+/// `measurement_noise` and `disturbance_rate` after `omega_o`, and `error_source` after
+/// `switching`; version 2 had added the leading
+/// `size` field, `observer` and `omega_o`. Configs of versions 1 and 2 are refused
+/// (`STRATO_STATUS_VERSION_MISMATCH`).
+pub const STRATO_CONTROLLER_CONFIG_VERSION: u32 = 3;
 
 /// `law`: the paper's BNFTSMC with anti-windup (the default).
 pub const STRATO_LAW_BNFTSMC: i32 = 1;
@@ -29,6 +32,11 @@ pub const STRATO_SWITCHING_SIGN: i32 = 1;
 pub const STRATO_SWITCHING_SAT: i32 = 2;
 /// `switching`: tanh(s / boundary_layer).
 pub const STRATO_SWITCHING_TANH: i32 = 3;
+/// `error_source`: e1 = y - x1_d, from the measurement (the paper's law, the default).
+pub const STRATO_ERROR_SOURCE_MEASUREMENT: i32 = 1;
+/// `error_source`: e1 = x1_hat - x1_d, from the observer's corrected estimate (filters sensor
+/// noise; docs/control.md, "Why BNFTSMC amplifies noise").
+pub const STRATO_ERROR_SOURCE_ESTIMATE: i32 = 2;
 /// `reference_source`: the paper's helix with the parameters in `helix` (the default).
 pub const STRATO_REFERENCE_HELIX: i32 = 1;
 /// `reference_source`: points given with `strato_controller_set_reference`.
@@ -51,7 +59,7 @@ pub struct strato_helix {
 
 /// Everything a controller is built from. Start from `strato_controller_config_default(&cfg,
 /// sizeof cfg)` and change what you need; arrays are per channel (x, y, z, phi, theta, psi).
-/// Layout version 2 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with version 1.
+/// Layout version 3 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with versions 1 and 2.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -71,6 +79,17 @@ pub struct strato_controller_config {
     /// Default: 20 on every channel. Lower it on channels with a noisy measurement
     /// (docs/control.md).
     pub omega_o: [f64; 6],
+    /// Declared measurement noise std of y (0 = not declared: omega_o sets the gains; > 0: the
+    /// discrete observer's steady-state Kalman gains), per channel [m, m, m, rad, rad, rad].
+    /// Allowed: >= 0 and finite. Default: 0 on every channel. Set it from the sensors'
+    /// datasheets (docs/control.md, "Declared measurement noise");
+    /// strato_controller_observer_gains shows the gains it gives.
+    pub measurement_noise: [f64; 6],
+    /// Rate of change of the lumped disturbance D (random-walk intensity q of the Kalman gains),
+    /// per channel [m/s2.5, m/s2.5, m/s2.5, rad/s2.5, rad/s2.5, rad/s2.5]. Allowed:
+    /// disturbance_rate > 0 (and finite). Default: 0.04, 0.04, 0.04, 0.0008, 0.0008, 0.0008.
+    /// Used only on channels with a declared measurement_noise.
+    pub disturbance_rate: [f64; 6],
     /// ESO scaling gain l [1]. Allowed: l > 0. Default: 10.
     pub l: f64,
     /// ESO gain h [1]. Allowed: h > l. Default: 50.
@@ -102,6 +121,10 @@ pub struct strato_controller_config {
     /// Switching function: 1 = sign (the paper's), 2 = sat(s/eps), 3 = tanh(s/eps). Allowed: 1
     /// (sign), 2 (sat) or 3 (tanh). Default: 1 (sign). Macros: STRATO_SWITCHING_SIGN, _SAT, _TANH.
     pub switching: i32,
+    /// What the tracking error e1 is formed from: 1 = the measurement y (the paper's), 2 = the
+    /// observer's estimate x1_hat (filters sensor noise). Allowed: 1 (measurement) or 2
+    /// (estimate). Default: 1 (measurement). Macros: STRATO_ERROR_SOURCE_MEASUREMENT, _ESTIMATE.
+    pub error_source: i32,
     /// Boundary layer eps of sat/tanh switching [1]. Allowed: finite, and boundary_layer > 0 unless
     /// switching = sign. Default: 0.05.
     pub boundary_layer: f64,
@@ -145,6 +168,8 @@ mirror!(
         law,
         observer,
         omega_o,
+        measurement_noise,
+        disturbance_rate,
         l,
         h,
         a1,
@@ -159,6 +184,7 @@ mirror!(
         rho_s,
         eta,
         switching,
+        error_source,
         boundary_layer,
         u_max,
         u_min,

@@ -33,6 +33,12 @@ pub struct strato_metrics {
     pub peak_u: [f64; 6],
     /// Total variation of sat(u) per second, per channel.
     pub tv_u: [f64; 6],
+    /// RMS of |zeta_e| over the samples with t >= the accumulator's rms_from [m] (0 when there
+    /// are none): with noisy sensors, the error the final error is one noisy sample of.
+    /// `strato simulate` takes it over the second half (rms_from = duration / 2).
+    pub rms_pos: f64,
+    /// RMS of |gamma_e| over the same samples [rad].
+    pub rms_att: f64,
 }
 
 impl From<Metrics> for strato_metrics {
@@ -49,6 +55,8 @@ impl From<Metrics> for strato_metrics {
             settle_0p1m: m.settle_0p1m.unwrap_or(f64::NAN),
             peak_u: m.peak_u,
             tv_u: m.tv_u,
+            rms_pos: m.rms_pos,
+            rms_att: m.rms_att,
         }
     }
 }
@@ -89,10 +97,13 @@ fn check_interval(dt: f64) -> Result<(), strato_status> {
     }
 }
 
-/// The accumulator for samples `dt` apart.
-fn build(dt: f64) -> Result<MetricsAccumulator, strato_status> {
+/// The accumulator for samples `dt` apart, its RMS errors over t >= `rms_from`.
+fn build(dt: f64, rms_from: f64) -> Result<MetricsAccumulator, strato_status> {
     check_interval(dt)?;
-    Ok(MetricsAccumulator::new(dt))
+    if !rms_from.is_finite() {
+        return Err(strato_status::NonFiniteInput);
+    }
+    Ok(MetricsAccumulator::new(dt).with_rms_from(rms_from))
 }
 
 /// The body of both record functions (run inside their guards): the sample held for `dt`, or
@@ -128,7 +139,8 @@ fn all_finite(v: &Vector6) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// A new accumulator for samples `dt` seconds apart, on the heap (hosted library only).
+/// A new accumulator for samples `dt` seconds apart, on the heap (hosted library only); its
+/// rms_pos and rms_att are over the whole run (strato_metrics_new_rms_from chooses the start).
 /// `STRATO_STATUS_INVALID_STEP` unless dt > 0 and finite.
 ///
 /// Statuses: OK, NULL_ARGUMENT, INVALID_STEP.
@@ -140,12 +152,34 @@ fn all_finite(v: &Vector6) -> bool {
 pub unsafe extern "C" fn strato_metrics_new(dt: f64, out: *mut *mut strato_metrics_accumulator) -> strato_status {
     boundary! {
         // SAFETY: out is NULL or writable by contract.
-        unsafe { handle::create(Memory::Heap, out, || build(dt)) }
+        unsafe { handle::create(Memory::Heap, out, || build(dt, 0.0)) }
+    }
+}
+
+/// `strato_metrics_new` whose rms_pos and rms_att count only the samples at t >= `rms_from`
+/// [s]: `rms_from = duration / 2` gives the second half of a run, as `strato simulate` reports
+/// it. `STRATO_STATUS_NON_FINITE_INPUT` unless rms_from is finite (any finite value; <= 0 is the
+/// whole run).
+///
+/// Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, INVALID_STEP.
+///
+/// # Safety
+/// `out` is NULL or writable.
+#[cfg(feature = "std")]
+#[no_mangle]
+pub unsafe extern "C" fn strato_metrics_new_rms_from(
+    dt: f64,
+    rms_from: f64,
+    out: *mut *mut strato_metrics_accumulator,
+) -> strato_status {
+    boundary! {
+        // SAFETY: out is NULL or writable by contract.
+        unsafe { handle::create(Memory::Heap, out, || build(dt, rms_from)) }
     }
 }
 
 /// A new accumulator in `size` bytes of the caller's `storage`, allocating nothing (see
-/// strato_controller_init). `STRATO_STATUS_BAD_STORAGE` unless `size >=
+/// strato_controller_init); RMS errors over the whole run, as strato_metrics_new. `STRATO_STATUS_BAD_STORAGE` unless `size >=
 /// strato_metrics_storage_size()` and `storage` is aligned to `STRATO_STORAGE_ALIGN`;
 /// `STRATO_STATUS_INVALID_STEP` unless dt > 0 and finite.
 ///
@@ -163,7 +197,28 @@ pub unsafe extern "C" fn strato_metrics_init(
 ) -> strato_status {
     boundary! {
         // SAFETY: storage and out as the caller guarantees.
-        unsafe { handle::create(Memory::Caller { storage, size }, out, || build(dt)) }
+        unsafe { handle::create(Memory::Caller { storage, size }, out, || build(dt, 0.0)) }
+    }
+}
+
+/// `strato_metrics_init` with the start of the RMS errors, as strato_metrics_new_rms_from.
+///
+/// Statuses: OK, NULL_ARGUMENT, BAD_STORAGE, NON_FINITE_INPUT, INVALID_STEP.
+///
+/// # Safety
+/// `storage` is NULL or `size` writable bytes that nothing else uses while the handle lives;
+/// `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn strato_metrics_init_rms_from(
+    storage: *mut c_void,
+    size: usize,
+    dt: f64,
+    rms_from: f64,
+    out: *mut *mut strato_metrics_accumulator,
+) -> strato_status {
+    boundary! {
+        // SAFETY: storage and out as the caller guarantees.
+        unsafe { handle::create(Memory::Caller { storage, size }, out, || build(dt, rms_from)) }
     }
 }
 

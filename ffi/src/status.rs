@@ -44,6 +44,10 @@ pub enum strato_status {
     /// The storage given to a `strato_*_init` function is smaller than its
     /// `strato_*_storage_size()` or not aligned to `STRATO_STORAGE_ALIGN`.
     BadStorage = 11,
+    /// An argument that is not a number has a value the call does not define: a freshness mask
+    /// with bits other than `STRATO_FRESH_POSITION` and `STRATO_FRESH_ATTITUDE`. The
+    /// `last_error` of the handle names the argument and its value.
+    InvalidArgument = 12,
     /// A bug inside the library was caught at the boundary; free the handle involved. Only the
     /// hosted library returns it: the bare-metal library traps on a panic instead.
     Panic = 100,
@@ -51,7 +55,7 @@ pub enum strato_status {
 
 impl strato_status {
     /// Every status, in the order of their values.
-    pub const ALL: [strato_status; 13] = [
+    pub const ALL: [strato_status; 14] = [
         Self::Ok,
         Self::NullArgument,
         Self::InvalidConfig,
@@ -64,6 +68,7 @@ impl strato_status {
         Self::ReferenceNotExternal,
         Self::VersionMismatch,
         Self::BadStorage,
+        Self::InvalidArgument,
         Self::Panic,
     ];
 
@@ -93,6 +98,9 @@ impl strato_status {
             Self::ReferenceNotExternal => c"the controller follows the helix, not an external reference",
             Self::VersionMismatch => c"version mismatch: the config's size field is not this library's sizeof of the struct; the program was compiled against a strato.h of another version (fill configs with strato_*_config_default(&cfg, sizeof cfg))",
             Self::BadStorage => c"bad storage: smaller than strato_*_storage_size() or not aligned to STRATO_STORAGE_ALIGN",
+            Self::InvalidArgument => {
+                c"invalid argument: a mask or flag has a value the call does not define (the last_error of the handle names it)"
+            }
             Self::Panic => c"internal error (panic) caught at the library boundary",
         }
     }
@@ -155,9 +163,9 @@ mod tests {
     #[test]
     fn all_lists_every_value_once_in_order() {
         // from_code reads ALL: a status missing from it would print "unknown status". The values
-        // 0..=11 are consecutive and PANIC is 100 (fixed by the ABI).
+        // 0..=12 are consecutive and PANIC is 100 (fixed by the ABI).
         let codes: Vec<i32> = strato_status::ALL.iter().map(|s| *s as i32).collect();
-        assert_eq!(codes, (0..=11).chain([100]).collect::<Vec<_>>());
+        assert_eq!(codes, (0..=12).chain([100]).collect::<Vec<_>>());
         for code in -5..200 {
             assert_eq!(strato_status::from_code(code).map(|s| s as i32), codes.contains(&code).then_some(code));
         }

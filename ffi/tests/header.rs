@@ -54,8 +54,22 @@ fn header_declares_the_whole_api() {
         "STRATO_STATUS_VERSION_MISMATCH = 10",
         "#define STRATO_OBSERVER_ESO 1",
         "#define STRATO_OBSERVER_DISCRETE 2",
-        "#define STRATO_CONTROLLER_CONFIG_VERSION 2",
+        "#define STRATO_CONTROLLER_CONFIG_VERSION 3",
         "double omega_o[6];",
+        "double measurement_noise[6];",
+        "double disturbance_rate[6];",
+        "strato_status strato_controller_step_fresh(struct strato_controller *c,",
+        "strato_status strato_controller_step_fresh_at(struct strato_controller *c,",
+        "uint32_t fresh_mask,",
+        "#define STRATO_FRESH_POSITION 1",
+        "#define STRATO_FRESH_ATTITUDE 2",
+        "#define STRATO_FRESH_ALL (STRATO_FRESH_POSITION | STRATO_FRESH_ATTITUDE)",
+        "STRATO_STATUS_INVALID_ARGUMENT = 12",
+        "strato_status strato_controller_observer_gains(const struct strato_controller *c,",
+        "double pole_re[6][3];",
+        "double rms_pos;",
+        "strato_status strato_metrics_new_rms_from(double dt,",
+        "strato_status strato_metrics_init_rms_from(void *storage,",
         "Config versions (the ABI rule)",
         "strato_status strato_controller_new(",
         "void strato_controller_free(",
@@ -96,7 +110,7 @@ fn every_fallible_function_documents_its_statuses() {
             line.trim().trim_start_matches("STRATO_STATUS_").split(' ').next().unwrap().to_owned()
         })
         .collect();
-    assert_eq!(names.len(), 13);
+    assert_eq!(names.len(), 14);
     let mut checked = 0;
     for (i, decl) in h.match_indices("enum strato_status strato_") {
         let doc_end = h[..i].rfind("*/").unwrap();
@@ -112,5 +126,5 @@ fn every_fallible_function_documents_its_statuses() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 35, "functions returning strato_status");
+    assert_eq!(checked, 40, "functions returning strato_status");
 }

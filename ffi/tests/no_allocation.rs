@@ -149,3 +149,52 @@ fn the_loop_never_allocates() {
         strato_controller_free(c2);
     }
 }
+
+#[test]
+fn fresh_steps_with_declared_noise_never_allocate() {
+    // A 10 Hz GNSS under a 100 Hz loop with declared noise: each position correction after a
+    // new interval length solves a Riccati equation, in fixed-size matrices; the refused mask,
+    // its message and the gains report must not allocate either.
+    unsafe {
+        let mut cfg = std::mem::zeroed::<strato_controller_config>();
+        strato_controller_config_default(&mut cfg, size_of_val(&cfg));
+        cfg.sample_time = 0.01;
+        cfg.measurement_noise = [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017];
+        let mut c = null_mut();
+        assert_eq!(strato_controller_new(&cfg, &mut c, null_mut()), strato_status::Ok);
+        let mut acfg = std::mem::zeroed::<strato_airship_config>();
+        strato_airship_config_default(&mut acfg, size_of_val(&acfg));
+        let mut a = null_mut();
+        assert_eq!(strato_airship_new(&acfg, &mut a, null_mut()), strato_status::Ok);
+        let (mut y, mut u) = ([0.0; 6], [0.0; 6]);
+        let mut buf = [0 as core::ffi::c_char; 256];
+        let mut gains = std::mem::zeroed::<strato_observer_gains>();
+        let mut t = 0.0;
+        let before = allocations();
+        for k in 0..500 {
+            strato_airship_x1(a, y.as_mut_ptr());
+            let mask = if k % 10 == 0 { STRATO_FRESH_ALL } else { STRATO_FRESH_ATTITUDE };
+            let s = if k % 2 == 0 {
+                strato_controller_step_fresh(c, t, y.as_ptr(), mask, u.as_mut_ptr())
+            } else {
+                strato_controller_step_fresh_at(c, t, 0.01, y.as_ptr(), mask, u.as_mut_ptr())
+            };
+            assert_eq!(s, strato_status::Ok);
+            if k % 100 == 0 {
+                assert_eq!(
+                    strato_controller_step_fresh(c, t, y.as_ptr(), 4, u.as_mut_ptr()),
+                    strato_status::InvalidArgument
+                );
+                strato_controller_last_error(c, buf.as_mut_ptr(), buf.len());
+                let size = size_of_val(&gains);
+                assert_eq!(strato_controller_observer_gains(c, 0.1, &mut gains, size), strato_status::Ok);
+            }
+            strato_airship_step(a, t, u.as_ptr(), 0.01);
+            t += 0.01;
+        }
+        let during = allocations() - before;
+        strato_airship_free(a);
+        strato_controller_free(c);
+        assert_eq!(during, 0, "the fresh-step path allocated {during} times");
+    }
+}

@@ -116,12 +116,16 @@ fn config_comments_are_the_parameter_table() {
 fn code_macros_are_the_table_codes() {
     // STRATO_LAW_*, STRATO_OBSERVER_*, STRATO_SWITCHING_* and STRATO_REFERENCE_* are core's codes.
     use strato::*;
-    let c_codes: [(&str, &[(i32, &str)]); 4] = [
+    let c_codes: [(&str, &[(i32, &str)]); 5] = [
         ("law", &[(STRATO_LAW_BNFTSMC, "bnftsmc"), (STRATO_LAW_BSMC, "bsmc")]),
         ("observer", &[(STRATO_OBSERVER_ESO, "eso"), (STRATO_OBSERVER_DISCRETE, "discrete")]),
         (
             "switching",
             &[(STRATO_SWITCHING_SIGN, "sign"), (STRATO_SWITCHING_SAT, "sat"), (STRATO_SWITCHING_TANH, "tanh")],
+        ),
+        (
+            "error_source",
+            &[(STRATO_ERROR_SOURCE_MEASUREMENT, "measurement"), (STRATO_ERROR_SOURCE_ESTIMATE, "estimate")],
         ),
         ("reference", &[(STRATO_REFERENCE_HELIX, "helix"), (STRATO_REFERENCE_EXTERNAL, "external")]),
     ];
