@@ -323,10 +323,11 @@ impl WasmSimulation {
 
     /// The white-noise std per channel of y (x, y, z [m], phi, theta, psi [rad]) the run draws:
     /// core's figures for the `sensors` classes (or their explicit std), else `noise.std`. Set
-    /// `controller.measurement_noise` to it to declare the noise the sensors have.
-    #[wasm_bindgen(getter, js_name = measurementStd)]
-    pub fn measurement_std(&self) -> Vec<f64> {
-        self.live.measurement_std().to_vec()
+    /// `controller.measurement_noise` to it to declare the noise the sensors have (a plain array,
+    /// so that it goes into a scenario object as it is).
+    #[wasm_bindgen(getter, js_name = measurementStd, unchecked_return_type = "number[]")]
+    pub fn measurement_std(&self) -> js_sys::Array {
+        self.live.measurement_std().into_iter().map(JsValue::from_f64).collect()
     }
 
     /// Current time t_k [s].
