@@ -96,6 +96,9 @@ pub struct Report<'a> {
     metrics: &'a Metrics,
     final_position_error: f64,
     final_attitude_error: f64,
+    /// The discrete observer's effective gains and poles (sampled runs with it only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    observer: Option<ObserverGains>,
 }
 
 impl<'a> Report<'a> {
@@ -105,7 +108,51 @@ impl<'a> Report<'a> {
             metrics,
             final_position_error: metrics.final_position_error(),
             final_attitude_error: metrics.final_attitude_error(),
+            observer: None,
         }
+    }
+}
+
+/// `"observer"` of `simulate --json`: the discrete observer's gains at the scenario's dt, per
+/// channel (docs/control.md, "Declared measurement noise"): L1, L2, L3, whether they are the
+/// Kalman gains of a declared noise, the three discrete poles [re, im] of the channel's error
+/// system and their equivalent rates -ln|z| / dt [rad/s].
+#[derive(serde::Serialize)]
+pub struct ObserverGains {
+    sample_time: f64,
+    channels: Vec<ChannelGains>,
+}
+
+#[derive(serde::Serialize)]
+struct ChannelGains {
+    axis: &'static str,
+    declared_noise: bool,
+    l1: f64,
+    l2: f64,
+    l3: f64,
+    poles: [[f64; 2]; 3],
+    rates: [f64; 3],
+}
+
+impl ObserverGains {
+    /// The report of a sampled scenario with the discrete observer, else None.
+    pub fn of(s: &Scenario, sim: &Simulation) -> Option<Self> {
+        if s.measurement != Measurement::Sampled || s.controller.observer != ObserverKind::Discrete {
+            return None;
+        }
+        let r = sim.controller().observer_report(s.dt);
+        let channels = (0..6)
+            .map(|i| ChannelGains {
+                axis: strato_core::AXES[i],
+                declared_noise: r.declared[i],
+                l1: r.gains.l1[i],
+                l2: r.gains.l2[i],
+                l3: r.gains.l3[i],
+                poles: r.poles[i].map(|p| [p.re, p.im]),
+                rates: r.poles[i].map(|p| p.rate(s.dt)),
+            })
+            .collect();
+        Some(Self { sample_time: s.dt, channels })
     }
 }
 
@@ -164,7 +211,8 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     if json {
-        let _ = writeln!(out, "{}", self::json(&metrics));
+        let report = Report { observer: ObserverGains::of(&s, &sim), ..Report::of(&metrics) };
+        let _ = writeln!(out, "{}", serde_json::to_string(&report).expect("metrics serialise"));
     } else {
         let observer = match s.measurement {
             Measurement::Continuous => "the paper's ESO, joint RK4".to_string(),
