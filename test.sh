@@ -56,7 +56,8 @@ setup_t0=$SECONDS
 setup > "$logs/setup.log" 2>&1 &
 setup_pid=$!
 part fmt cargo fmt --all --check
-part clippy cargo clippy --workspace --all-targets --release -q -- -D warnings
+# The dev profile: clippy runs nothing, so nothing of it needs optimising.
+part clippy cargo clippy --workspace --all-targets -q -- -D warnings
 setup_rc=0
 wait "$setup_pid" || setup_rc=$?
 finish setup "$setup_rc" $((SECONDS - setup_t0))
@@ -64,6 +65,10 @@ if [ "$setup_rc" -ne 0 ]; then
   echo "== setup failed: no suite can run"
   exit 1
 fi
+
+# What most suites run first, built before they start so that their own work overlaps the
+# workspace tests' build instead of queueing behind it on cargo's lock.
+part build cargo build --release -q -p strato-cli -p strato-ffi
 
 # The concurrent suites: the workspace's cargo tests and every tests/*/run.sh but docs, the
 # longest first so that the short ones fill in behind them.

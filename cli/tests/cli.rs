@@ -272,7 +272,8 @@ fn json_ends_with_the_final_error_norms() {
 
 #[test]
 fn simulate_csv_chains_into_score() {
-    // `simulate --csv` then `score` of that file: the JSON of `simulate --json`, byte for byte.
+    // `simulate --csv` then `score` of that file: the JSON of `simulate --json`, byte for byte
+    // (up to the "observer" report that simulate adds last, which is the controller's, not a metric).
     for mode in ["continuous", "sampled"] {
         let csv = std::env::temp_dir().join(format!("strato-chain-{}-{mode}.csv", std::process::id()));
         let args = ["simulate", "--measurement", mode, "--dt", "0.01", "--duration", "20"];
@@ -280,7 +281,12 @@ fn simulate_csv_chains_into_score() {
         assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
         let scored = strato(&["score", csv.to_str().unwrap()]);
         assert!(scored.status.success(), "{}", String::from_utf8_lossy(&scored.stderr));
-        assert_eq!(String::from_utf8_lossy(&scored.stdout), String::from_utf8_lossy(&run.stdout), "{mode}");
+        let (scored, ran) = (String::from_utf8(scored.stdout).unwrap(), String::from_utf8(run.stdout).unwrap());
+        let metrics = scored.trim_end().strip_suffix('}').unwrap();
+        assert!(ran.starts_with(metrics), "{mode}:\n{scored}\n{ran}");
+        let mut v: serde_json::Value = serde_json::from_str(&ran).unwrap();
+        v.as_object_mut().unwrap().remove("observer");
+        assert_eq!(serde_json::from_str::<serde_json::Value>(&scored).unwrap(), v, "{mode}");
         std::fs::remove_file(&csv).ok();
     }
     let help = String::from_utf8(strato(&["score", "--help"]).stdout).unwrap();

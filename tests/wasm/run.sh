@@ -40,13 +40,14 @@ printf '[controller]\nobserver = "discrete"\n' >"$out/discrete.toml"
 ref() { # ref NAME ARGS...: the CLI's metrics as JSON; stderr (the CLI's sampling advice) apart
   local name="$1"
   shift
-  # The JSON without the two norms the CLI adds (derived from final_error): the rest is core's
-  # Metrics, which the package's metrics() must equal key for key.
+  # The JSON without what the CLI adds to core's Metrics (the two norms, derived from
+  # final_error, and the discrete observer's report): the rest the package's metrics() must
+  # equal key for key.
   "$strato" simulate "$@" --json 2>"$out/cli-$name.stderr" | python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-for k in ("final_position_error", "final_attitude_error"):
-    d.pop(k)
+for k in ("final_position_error", "final_attitude_error", "observer"):
+    d.pop(k, None)
 print(json.dumps(d))' >"$out/cli-$name.json"
 }
 for law in bnftsmc bsmc; do
