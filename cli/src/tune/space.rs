@@ -2,10 +2,10 @@
 //! x, y, z and attitude phi, theta, psi), and how a candidate's internal coordinates z map to
 //! values. Positive scales move in log space: value = start * exp(z), so one internal unit is a
 //! factor e and the channels of a group keep their ratios. The exponent k2 moves linearly:
-//! value = start + 0.25 z, within 1 <= k2 <= 2; k1 moves as its margin over k2 (core requires
+//! value = start + 0.25 z, within 1.01 <= k2 <= 1.99 (core: 1 < k2 < 2); k1 moves as its margin over k2 (core requires
 //! k1 >= k2), in log space: k1 = k2 + (k1_0 - k2_0) exp(z). Internal boxes keep log coordinates
 //! within a factor 1000 of the start; whatever else core's parameter table refuses (h <= l,
-//! a3 >= a1 a2, k2 at an endpoint) is refused by core's validation and penalized.
+//! a3 >= a1 a2, a k2 above an untuned k1) is refused by core's validation and penalized.
 use strato_core::schema::{self, Kind, Parameter};
 use strato_core::{ControllerConfig, Law};
 
@@ -68,7 +68,8 @@ pub fn law_gains(law: Law) -> &'static [&'static str] {
 
 fn linear_box(key: &str) -> Option<(f64, f64)> {
     match key {
-        "k2" => Some((1.0, 2.0)),
+        // Core allows 1 < k2 < 2: the clamp stays inside, so the box edge itself runs.
+        "k2" => Some((1.01, 1.99)),
         _ => None,
     }
 }
@@ -290,9 +291,9 @@ mod tests {
         assert!(excess > 0.0);
         let t = s.apply(&z, &c);
         assert!((t.r1[3] - 0.03 * 1f64.exp()).abs() < 1e-15 && t.r1[0] == c.r1[0]);
-        assert_eq!(t.k2, 2.0);
+        assert_eq!(t.k2, 1.99);
         // k1 keeps its margin over k2 (scaled by e^-1): never below k2, whatever k2 does.
-        assert!((t.k1 - (2.0 + (c.k1 - c.k2) * (-1f64).exp())).abs() < 1e-15);
+        assert!((t.k1 - (1.99 + (c.k1 - c.k2) * (-1f64).exp())).abs() < 1e-15);
         assert_eq!(s.values(&[0.0; 3], &c), vec![c.r1[3], c.k2, c.k1]);
     }
 }
