@@ -6,13 +6,16 @@ test) and run in a scratch folder that links to every top-level entry of the rep
 `out/` and `.venv/`, so the relative paths of the docs resolve while what a block writes
 (`out/paper`, `campaign.toml`, `app`, a fresh `.venv`) lands in the scratch folder. The
 environment is a clean one: HOME is a fresh folder (cargo and rustup keep their own homes), PATH
-is the system's plus cargo's, and `cargo` runs on the repository's workspace (`--manifest-path`),
-so a block's build is the repository's own build, not a second one. `python` is the test venv's
-interpreter (the Python with fmpy that README.md's `pip install fmpy` asks for).
+is the system's plus cargo's, the machine's network settings (proxies, CA bundles) are kept, and
+`cargo` runs on the repository's workspace (`--manifest-path`), so a block's build is the
+repository's own build, not a second one (a script that puts cargo's own bin folder first, as
+wasm/build.sh does, builds the workspace crates once more from the scratch path; the registry
+crates are shared). `python` is the test venv's interpreter (the Python with fmpy that
+README.md's `pip install fmpy` asks for).
 
 - sh/bash/shell blocks run as one `bash -e -o pipefail` script each; they pass when it exits 0.
-- console blocks (and any block with `$ ` prompts): each `$ ` line is a command, the lines below it up to the next `$ ` its
-  expected output (stdout and stderr together, exactly). One shell runs the whole block, so an
+- console blocks (and any block with `$ ` prompts): each `$ ` line is a command, the lines below
+  it up to the next `$ ` its expected output (stdout and stderr together, exactly). One shell runs the whole block, so an
   `export` holds for the lines after it.
 - A command line that names `http://127.0.0.1:PORT` in its comment starts a server: it passes
   when that URL answers 200 with a body; then the server's process group is stopped.
@@ -103,8 +106,14 @@ def environment(d):
     rustup_home = os.environ.get("RUSTUP_HOME", os.path.expanduser("~/.rustup"))
     path = [os.path.join(d, ".bin"), os.path.join(cargo_home, "bin"),
             "/usr/local/sbin", "/usr/local/bin", "/usr/sbin", "/usr/bin", "/sbin", "/bin"]
-    return {"PATH": ":".join(path), "HOME": os.path.join(d, "home"), "CARGO_HOME": cargo_home,
-            "RUSTUP_HOME": rustup_home, "LANG": "C.UTF-8", "TERM": "dumb", "CARGO_TERM_COLOR": "never"}
+    env = {"PATH": ":".join(path), "HOME": os.path.join(d, "home"), "CARGO_HOME": cargo_home,
+           "RUSTUP_HOME": rustup_home, "LANG": "C.UTF-8", "TERM": "dumb", "CARGO_TERM_COLOR": "never"}
+    # The machine's network settings (proxies, CA bundles, package mirrors), which any user of
+    # this machine has too; nothing else of the calling environment.
+    network = re.compile(r"(?i)^(https?_proxy|no_proxy|all_proxy|ssl_cert_(file|dir)|requests_ca_bundle|"
+                         r"curl_ca_bundle|node_extra_ca_certs|pip_.*|cargo_http_.*|cargo_net_.*|uv_.*)$")
+    env.update({k: v for k, v in os.environ.items() if network.match(k)})
+    return env
 
 
 def c_example(path):
