@@ -8,6 +8,8 @@ DIR/cases.csv, and `strato campaign --report-only` writes summary.txt and report
 
     strato-campaign CONFIG.toml [--out DIR] [--scheduler ADDR | --workers W]
         [--fmu | --plant-fmu PLANT.fmu [--plant-names NAMES.toml]] [--chunk N]
+    strato-campaign tune CONFIG.toml --law bnftsmc|bsmc [--params LIST] [--budget N] [--seed S]
+        [--out DIR] [--scheduler ADDR | --workers W]
 
 Native mode (the default) runs core's closed loop. FMU mode (--fmu, or --plant-fmu) closes the
 loop through StratoController.fmu and a plant FMU (the packaged StratoAirship by default); the
@@ -15,12 +17,18 @@ strato binary is the co-simulation master (noise and reference on the master sid
 rows from core). Without --scheduler a LocalCluster of W single-threaded worker processes is
 started. The client uploads the strato binary (or uses --worker-strato on the workers), the
 campaign file and the FMUs to every worker once.
+
+`tune` runs `strato tune` through its ask/tell interface: strato asks each generation's
+candidates (the optimizer state stays in strato, DIR/state.jsonl), every candidate is a Dask task
+(`strato tune CONFIG --evaluate` on a worker), each result is told to strato as it arrives, and
+strato writes tuned.toml, history.csv and report.html: the bytes of a local `strato tune`.
 """
 
 from __future__ import annotations
 
 import argparse
 import hashlib
+import json
 import logging
 import math
 import os
@@ -458,6 +466,235 @@ def run_campaign(
     }
 
 
+class Tune(Campaign):
+    """A `strato tune` of a campaign file, driven through its ask/tell interface: the optimizer
+    state stays in strato (DIR/state.jsonl), Python only moves JSON lines between strato calls."""
+
+    def __init__(
+        self,
+        config: str | os.PathLike[str],
+        law: str,
+        params: str | None = None,
+        budget: int | None = None,
+        seed: int | None = None,
+        strato: str | os.PathLike[str] | None = None,
+        held_out_runs: int | None = None,
+        held_out_duration: float | None = None,
+    ) -> None:
+        super().__init__(config, strato=strato)
+        self.overrides = ["--law", law]
+        for flag, value in (
+            ("--params", params),
+            ("--budget", budget),
+            ("--seed", seed),
+            ("--held-out-runs", held_out_runs),
+            ("--held-out-duration", held_out_duration),
+        ):
+            if value is not None:
+                self.overrides += [flag, str(value)]
+
+    def run(self, *args: str, stdin: str | None = None) -> str:
+        """strato tune CONFIG <overrides> <args> here, with `stdin` as its input; its stdout."""
+        cmd = [str(self.strato), "tune", str(self.config), *self.overrides, *args]
+        try:
+            p = subprocess.run(cmd, input=stdin, capture_output=True, text=True, timeout=LOCAL_TIMEOUT, check=False)
+        except subprocess.TimeoutExpired as e:
+            raise CampaignError(f"{' '.join(cmd)} did not finish in {LOCAL_TIMEOUT:g} s") from e
+        except OSError as e:
+            raise CampaignError(f"{self.strato}: {e} (set $STRATO or pass --strato PATH)") from e
+        if p.returncode != 0:
+            raise CampaignError(p.stderr.strip() or f"{' '.join(cmd)} exited with {p.returncode}")
+        return p.stdout
+
+
+class TuneResult(TypedDict):
+    """What run_tune returns."""
+
+    summary: str  # strato tune's summary (tables, held-out comparison)
+    evaluated: int  # candidates evaluated on Dask by this call
+    generations: int  # generations asked by this call
+    seconds: float  # wall time of those evaluations
+    runner: str  # who ran them
+
+
+def run_candidate(plugin_name: str, argv: Sequence[str], ask: str, timeout: float = CHUNK_TIMEOUT) -> str:
+    """The Dask task of a tune: the result line of one candidate (a line of `strato tune --ask`),
+    evaluated on every case of the campaign by strato on this worker."""
+    from distributed import get_worker
+
+    worker = get_worker()
+    files = worker.plugins[plugin_name]
+    cmd = [files.path(a[1:]) if a.startswith("@") else a for a in argv]
+    cmd += ["--evaluate", "--jobs", "1"]
+    try:
+        p = subprocess.run(cmd, input=ask + "\n", capture_output=True, text=True, timeout=timeout, check=False)
+    except subprocess.TimeoutExpired as e:
+        raise RuntimeError(f"strato on {worker.address} did not evaluate a candidate in {timeout:g} s") from e
+    if p.returncode != 0:
+        raise RuntimeError(f"strato on {worker.address} exited with {p.returncode}: {p.stderr.strip()}")
+    return p.stdout
+
+
+def tell_results(tune: Tune, out: Path, futures: Mapping[Future, int], on_result: OnChunk | None, bar: Any) -> int:  # noqa: ANN401 (tqdm)
+    """Tells strato each candidate's result as it arrives (so a killed client or worker loses no
+    finished evaluation); returns how many were told."""
+    from distributed import as_completed
+
+    told = 0
+    for fut in as_completed(futures):
+        try:
+            line = fut.result()
+        except Exception as e:  # any failure of the task (its error, KilledWorker, ...)
+            for other in futures:
+                other.cancel()
+            raise CampaignError(
+                f"candidate {futures[fut]} failed: {type(e).__name__}: {e}; the evaluations told so far are kept "
+                f"in {out / 'state.jsonl'}: run the tune again to finish it"
+            ) from e
+        tune.run("--out", str(out), "--tell", "-", stdin=line)
+        told += 1
+        bar.update(1)
+        if on_result:
+            on_result(fut.client, told, len(futures))
+    return told
+
+
+def run_generations(
+    client: Client,
+    tune: Tune,
+    out: Path,
+    *,
+    worker_strato: str | None,
+    on_result: OnChunk | None,
+    task_timeout: float,
+) -> tuple[int, int, float]:
+    """Asks strato for each generation's candidates and evaluates them as Dask tasks, one task
+    per candidate, until the budget is spent; returns (evaluated, generations, seconds)."""
+    from tqdm import tqdm
+
+    threads = cluster_threads(client)
+    files, _ = worker_files(tune, worker_strato)
+    name, digest = install_files(client, files)
+    argv = [worker_strato or "@strato", "tune", "@config.toml", *tune.overrides]
+    evaluated = generations = 0
+    bar = tqdm(unit="candidate", desc="tune", file=sys.stderr, dynamic_ncols=True, disable=None)
+    start = time.perf_counter()
+    try:
+        while asks := tune.run("--out", str(out), "--ask").splitlines():
+            indices = [int(json.loads(line)["index"]) for line in asks]
+            futures = {
+                client.submit(
+                    run_candidate, name, argv, line, task_timeout, pure=False, key=f"strato-tune-{i}-{digest}"
+                ): i
+                for line, i in zip(asks, indices, strict=True)
+            }
+            evaluated += tell_results(tune, out, futures, on_result, bar)
+            generations += 1
+    finally:
+        bar.close()
+    seconds = time.perf_counter() - start
+    remove_files(client, name)
+    log.info("%d candidates on %d worker threads", evaluated, threads)
+    return evaluated, generations, seconds
+
+
+def run_tune(
+    tune: Tune,
+    out: str | os.PathLike[str],
+    scheduler: str | None = None,
+    workers: int = 2,
+    worker_strato: str | None = None,
+    on_result: OnChunk | None = None,
+    connect_timeout: float = CONNECT_TIMEOUT,
+    task_timeout: float = CHUNK_TIMEOUT,
+) -> TuneResult:
+    """Runs (or resumes) the tune with every candidate evaluated on Dask, then lets strato write
+    tuned.toml, history.csv, report.html and the held-out comparison: the same bytes as a local
+    `strato tune` of the same file, law, parameters, seed and budget. Call it under
+    `if __name__ == "__main__":` when it starts a LocalCluster."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    evaluated = generations = 0
+    seconds = 0.0
+    runner = ""
+    if tune.run("--out", str(out), "--ask"):
+        client, cluster = start_client(scheduler, workers, connect_timeout)
+        try:
+            evaluated, generations, seconds = run_generations(
+                client, tune, out, worker_strato=worker_strato, on_result=on_result, task_timeout=task_timeout
+            )
+            runner = f"{len(client.nthreads())} Dask workers ({sum(client.nthreads().values())} threads)"
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    summary = tune.run("--out", str(out), "--quiet")
+    return {
+        "summary": summary,
+        "evaluated": evaluated,
+        "generations": generations,
+        "seconds": seconds,
+        "runner": runner,
+    }
+
+
+def tune_parser() -> argparse.ArgumentParser:
+    """The command line of `strato-campaign tune`."""
+    ap = argparse.ArgumentParser(
+        prog="strato-campaign tune",
+        description="`strato tune` of a campaign file with every candidate evaluated as a Dask task.",
+    )
+    add = ap.add_argument
+    add("config", help="campaign file (TOML, with an optional [objective] table; docs/scenario.md)")
+    add("--law", required=True, choices=["bnftsmc", "bsmc"], help="the law to tune")
+    add("--params", help="parameters to tune, comma-separated core names (as strato tune)")
+    add("--budget", type=int, help="candidate evaluations (as strato tune, default 600)")
+    add("--seed", type=int, help="seed of the optimizer (as strato tune, default 1)")
+    add("--held-out-runs", type=int, help="held-out cases (as strato tune)")
+    add("--held-out-duration", type=float, help="duration of the held-out cases [s] (as strato tune)")
+    add("--out", default="out/tune-dask", help="output folder (state.jsonl, tuned.toml, history.csv, report.html)")
+    add("--scheduler", help="address of a running Dask scheduler (default: start a LocalCluster)")
+    add("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
+    add("--connect-timeout", type=float, default=CONNECT_TIMEOUT, help="seconds to wait for the scheduler")
+    add("--task-timeout", type=float, default=CHUNK_TIMEOUT, help="seconds one candidate's strato process may take")
+    add("--strato", help="the strato binary here (default $STRATO, else target/release/strato, else strato on PATH)")
+    add("--worker-strato", help="path of an installed strato binary on the workers (default: upload this one)")
+    return ap
+
+
+def tune_main(argv: list[str]) -> int:
+    """`strato-campaign tune`; its exit status (0, 2 for a tune that cannot run, 130 when interrupted)."""
+    ap = tune_parser()
+    a = ap.parse_args(argv)
+    if a.workers < 1 or a.task_timeout <= 0:
+        ap.error("invalid --workers or --task-timeout: allowed >= 1 and > 0")
+    try:
+        if not Path(a.config).is_file():
+            raise CampaignError(f"{a.config}: no such campaign file")
+        tune = Tune(a.config, a.law, a.params, a.budget, a.seed, a.strato, a.held_out_runs, a.held_out_duration)
+        r = run_tune(
+            tune,
+            a.out,
+            a.scheduler,
+            a.workers,
+            a.worker_strato,
+            connect_timeout=a.connect_timeout,
+            task_timeout=a.task_timeout,
+        )
+    except CampaignError as e:
+        print(f"strato-campaign tune: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"strato-campaign tune: interrupted; run again to resume from {a.out}", file=sys.stderr)
+        return 130
+    print(r["summary"], end="")
+    if r["evaluated"]:
+        rate = r["evaluated"] / r["seconds"] if r["seconds"] > 0 else float("nan")
+        n, secs = r["evaluated"], r["seconds"]
+        print(f"this call: {n} evaluations in {secs:.1f} s on {r['runner']}: {rate:.2f} evaluations/s")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """The command line of strato-campaign."""
     ap = argparse.ArgumentParser(prog="strato-campaign", description=(__doc__ or "").split("\n\n")[0])
@@ -495,8 +732,11 @@ def parser() -> argparse.ArgumentParser:
 def main(argv: Iterable[str] | None = None) -> int:
     """The strato-campaign command; its exit status (0, 2 for a campaign that cannot run, 130
     when interrupted)."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if args[:1] == ["tune"]:
+        return tune_main(args[1:])
     ap = parser()
-    a = ap.parse_args(None if argv is None else list(argv))
+    a = ap.parse_args(args)
     for flag, value in (("--workers", a.workers), ("--chunk", a.chunk)):
         if value is not None and value < 1:
             ap.error(f"invalid {flag} {value}: allowed >= 1")
