@@ -13,6 +13,7 @@ from pathlib import Path
 
 import strato_campaign
 from distributed import Client
+
 from test_dask_campaign import STRATO, TIMEOUT, Cluster
 
 # Two noisy sampled cases of 20 s, BSMC's eight coordinates: 10 candidates per generation.
