@@ -150,6 +150,23 @@ pub const PARAMETERS: &[(&str, &str)] = &[
     ("offset.x ... offset.psi", "initial position [m] / attitude [rad] offset"),
     ("offset.u ... offset.r", "initial body velocity offset [m/s, rad/s]"),
     ("limits.scale", "actuator limit factor (1 = nominal)"),
+    (
+        "sensors.position_std | sensors.attitude_std",
+        "white-noise std of the position [m] / attitude [rad] sensor, all three axes",
+    ),
+    (
+        "sensors.position_scale | sensors.attitude_scale",
+        "factor on the sensor's std (its class or explicit std): the true noise around a datasheet value",
+    ),
+    (
+        "sensors.position_rate | sensors.attitude_rate",
+        "measurement rate [Hz], rounded to the nearest rate whose period is a whole number of samples",
+    ),
+    ("sensors.outage_start | sensors.outage_duration", "one position outage: its start and length [s]"),
+    (
+        "controller.<real key> | controller.<key>.position | controller.<key>.attitude",
+        "a controller setting of core's table (docs/control.md): every channel, or channels x-z / phi-psi",
+    ),
 ];
 
 const CHANNELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
@@ -288,6 +305,64 @@ impl CampaignConfig {
     }
 }
 
+/// A drawn `sensors.<key>`; None for an unknown key.
+fn apply_sensors(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
+    let sensors = &mut s.sensors;
+    let std = sensors.std();
+    let (position, attitude) = ([std[0], std[1], std[2]], [std[3], std[4], std[5]]);
+    match key {
+        "position_std" => sensors.position_std = Some([v.abs(); 3]),
+        "attitude_std" => sensors.attitude_std = Some([v.abs(); 3]),
+        "position_scale" => sensors.position_std = Some(position.map(|x| x * v.abs())),
+        "attitude_scale" => sensors.attitude_std = Some(attitude.map(|x| x * v.abs())),
+        "position_rate" | "attitude_rate" => {
+            // A drawn rate rarely divides the sample rate: take the nearest one that does.
+            let n = (1.0 / (v.abs() * s.dt)).round().max(1.0);
+            let rate = if v == 0.0 { 0.0 } else { 1.0 / (n * s.dt) };
+            if key == "position_rate" {
+                sensors.position_rate = rate;
+            } else {
+                sensors.attitude_rate = rate;
+            }
+        }
+        "outage_start" | "outage_duration" => {
+            let [mut t0, mut t1] = sensors.outages.as_slice().first().copied().unwrap_or([0.0, 0.0]);
+            if key == "outage_start" {
+                (t0, t1) = (v, v + (t1 - t0));
+            } else {
+                t1 = t0 + v.abs();
+            }
+            let mut spans = sensors.outages.as_slice().to_vec();
+            match spans.first_mut() {
+                Some(first) => *first = [t0, t1],
+                None => spans.push([t0, t1]),
+            }
+            sensors.outages = strato_core::sensors::Outages::from_slice(&spans)?;
+        }
+        _ => return None,
+    }
+    Some(())
+}
+
+/// A drawn `controller.<key>[.position|.attitude]` of core's table (real settings only); None
+/// for an unknown key. Out-of-range draws are refused by the case's validation, with the key.
+fn apply_controller(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
+    let (name, channels) = match key.rsplit_once('.') {
+        Some((n, "position")) => (n, 0..3),
+        Some((n, "attitude")) => (n, 3..6),
+        _ => (key, 0..6),
+    };
+    let p = strato_core::schema::controller_parameters()
+        .find(|p| p.key == name && p.kind == strato_core::schema::Kind::Real)?;
+    if p.channels == 1 && channels != (0..6) {
+        return None;
+    }
+    for i in channels.filter(|i| *i < p.channels) {
+        (p.set)(&mut s.controller, i, v);
+    }
+    Some(())
+}
+
 /// Applies one drawn value to a scenario.
 pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
     let unknown = || {
@@ -329,6 +404,8 @@ pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
                 return Err(unknown());
             }
         }
+        "sensors" => apply_sensors(s, key, v).ok_or_else(unknown)?,
+        "controller" => apply_controller(s, key, v).ok_or_else(unknown)?,
         "limits" if key == "scale" => {
             let sat = s.controller.saturation().scaled(v.abs());
             s.controller.u_max = sat.u_max;

@@ -16,7 +16,7 @@ use std::sync::Mutex;
 use strato_core::{Metrics, Simulation, Vector6};
 
 /// Metric columns of the case CSV, after the drawn values.
-pub const METRIC_COLUMNS: [&str; 15] = [
+pub const METRIC_COLUMNS: [&str; 17] = [
     "iae_pos",
     "iae_att",
     "itae_pos",
@@ -25,6 +25,8 @@ pub const METRIC_COLUMNS: [&str; 15] = [
     "ise_torque",
     "final_pos_error",
     "final_att_error",
+    "rms_pos",
+    "rms_att",
     "settle_1m",
     "settle_0p1m",
     "peak_force",
@@ -182,6 +184,8 @@ pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
             );
             r.push(format!("{}", m.final_position_error()));
             r.push(format!("{}", m.final_attitude_error()));
+            r.push(format!("{}", m.rms_pos));
+            r.push(format!("{}", m.rms_att));
             r.push(fmt_opt(m.settle_1m));
             r.push(fmt_opt(m.settle_0p1m));
             r.extend(crate::table::input_groups(m).iter().map(|v| format!("{v}")));
