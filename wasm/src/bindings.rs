@@ -22,14 +22,20 @@ export interface Metrics {
   final_position_error: number; final_attitude_error: number;
 }
 /** The discrete observer's effective gains at a sample time and its error system's poles per
- *  channel (x, y, z, phi, theta, psi): core's `ObserverReport`. */
+ *  channel: core's `ObserverReport`, in the shape of the `observer` field of
+ *  `strato simulate --json`. */
 export interface ObserverReport {
   sample_time: number;
-  /** Per channel: true where the gains are the steady-state Kalman gains of a declared noise. */
-  declared: boolean[];
-  gains: { l1: number[]; l2: number[]; l3: number[] };
-  /** Three discrete poles per channel; rate = -ln|z| / T [rad/s] (null: deadbeat). */
-  poles: { re: number; im: number; rate: number | null }[][];
+  channels: {
+    axis: 'x' | 'y' | 'z' | 'phi' | 'theta' | 'psi';
+    /** True where the gains are the steady-state Kalman gains of a declared noise. */
+    declared_noise: boolean;
+    l1: number; l2: number; l3: number;
+    /** The three discrete poles [re, im]. */
+    poles: [number, number][];
+    /** -ln|z| / T per pole [rad/s] (null: deadbeat). */
+    rates: (number | null)[];
+  }[];
 }
 /** One entry of core's parameter tables (`strato_core::schema`), as `parameters()` lists it. */
 export interface Parameter {

@@ -170,9 +170,9 @@ mod tests {
             LiveController::from_json(r#"{"controller": {"measurement_noise": [0.4, 0.4, 0.4, 0, 0, 0]}}"#).unwrap();
         assert_eq!(c.controller().config().observer, strato_core::ObserverKind::Discrete);
         let r: serde_json::Value = serde_json::from_str(&c.observer_report_json(Some(0.01)).unwrap()).unwrap();
-        assert_eq!(r["declared"][0], true);
-        assert_eq!(r["declared"][3], false);
+        assert_eq!(r["channels"][0]["declared_noise"], true);
+        assert_eq!(r["channels"][3]["declared_noise"], false);
         let want = c.controller().observer_report(0.01);
-        assert_eq!(r["gains"]["l1"][0], want.gains.l1[0]);
+        assert_eq!(r["channels"][0]["l1"], want.gains.l1[0]);
     }
 }

@@ -561,7 +561,7 @@ mod tests {
             assert_eq!(live.measurement_std(), [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017], "core's classes");
             let report: serde_json::Value =
                 serde_json::from_str(&live.observer_report_json(Some(0.1)).unwrap().unwrap()).unwrap();
-            assert_eq!(report["declared"][0], declared);
+            assert_eq!(report["channels"][0]["declared_noise"], declared);
             assert_eq!(report["sample_time"], 0.1);
         }
     }
