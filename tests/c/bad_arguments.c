@@ -1,8 +1,9 @@
 /*
  * bad_arguments.c: every kind of bad call a C program can make (NULL everywhere, non-finite
- * measurements, an invalid gain or observer setting, a singular attitude, a diverging
- * measurement, bad step sizes and intervals, bad codes, a config of another version, bad caller
- * storage) must return
+ * measurements, an invalid gain or observer setting, a bad declared noise or disturbance rate,
+ * a bad freshness mask, a singular attitude, a diverging measurement, bad step sizes and
+ * intervals, bad codes, a config of another version, bad caller storage, a bad observer-gains
+ * request or RMS start) must return
  * its own status with a message, never crash, write no output, and leave the handle exactly as
  * it was. Prints one line per failed check and "N passed, M failed" at the end.
  */
@@ -601,6 +602,132 @@ static void caller_storage(void) {
     strato_airship_free(a);
 }
 
+/* The declared-noise fields, the freshness mask, the observer-gains report and the RMS start of
+ * the metrics (issue 17): each bad value refused with its status, the field or argument named,
+ * nothing written, the controller unchanged. */
+static void sensor_settings(void) {
+    strato_controller_config cfg;
+    strato_config_error err;
+    strato_controller *untouched = (strato_controller *)&err, *c = untouched, *twin = NULL;
+    strato_metrics_accumulator *m_untouched = (strato_metrics_accumulator *)&err, *m = m_untouched;
+    static strato_metrics_storage mmem;
+    strato_observer_gains g, g_before;
+    const double bad_noise[3] = {-0.1, NAN, INFINITY};
+    const double bad_rate[4] = {0.0, -0.04, NAN, INFINITY};
+    const uint32_t bad_masks[4] = {4u, 7u, 0x80000000u, 0xffffffffu};
+    double y[6], u[6], u_twin[6];
+    snapshot before, after;
+    char msg[256], expected[256];
+    int i, k;
+
+    for (i = 0; i < 3; i++) {
+        strato_controller_config_default(&cfg, sizeof cfg);
+        cfg.measurement_noise[1] = bad_noise[i];
+        memset(&err, 0, sizeof err);
+        EXPECT(strato_controller_new(&cfg, &c, &err), STRATO_STATUS_INVALID_CONFIG);
+        CHECK(strcmp(err.field, "measurement_noise") == 0 && err.index == 1, "bad measurement_noise names its field, channel 1");
+        CHECK(strcmp(err.allowed, ">= 0 and finite") == 0, "bad measurement_noise: the allowed range");
+        CHECK(strncmp(err.message, "invalid measurement_noise[2] = ", 31) == 0, "bad measurement_noise: the message");
+        printf("measurement_noise[1] = %g -> %s\n", bad_noise[i], err.message);
+    }
+    for (i = 0; i < 4; i++) {
+        strato_controller_config_default(&cfg, sizeof cfg);
+        cfg.disturbance_rate[5] = bad_rate[i];
+        memset(&err, 0, sizeof err);
+        EXPECT(strato_controller_new(&cfg, &c, &err), STRATO_STATUS_INVALID_CONFIG);
+        CHECK(strcmp(err.field, "disturbance_rate") == 0 && err.index == 5, "bad disturbance_rate names its field, channel 5");
+        CHECK(isnan(bad_rate[i]) ? isnan(err.value) : err.value == bad_rate[i], "bad disturbance_rate: the value");
+        CHECK(strcmp(err.allowed, "disturbance_rate > 0 (and finite)") == 0, "bad disturbance_rate: the allowed range");
+        printf("disturbance_rate[5] = %g -> %s\n", bad_rate[i], err.message);
+    }
+    strato_controller_config_default(&cfg, sizeof cfg);
+    cfg.error_source = 3;
+    EXPECT(strato_controller_new(&cfg, &c, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.field, "error_source") == 0 && err.value == 3.0, "error_source = 3 names error_source");
+    CHECK(c == untouched, "no handle written by a refused sensor setting");
+
+    /* A declared noise (0 = not declared on the other channels) builds, and the report says
+     * where the Kalman gains are. */
+    strato_controller_config_default(&cfg, sizeof cfg);
+    cfg.sample_time = 0.01;
+    cfg.measurement_noise[0] = cfg.measurement_noise[1] = cfg.measurement_noise[2] = 0.4;
+    c = NULL;
+    EXPECT(strato_controller_new(&cfg, &c, &err), STRATO_STATUS_OK);
+    EXPECT(strato_controller_new(&cfg, &twin, &err), STRATO_STATUS_OK);
+    EXPECT(strato_controller_observer_gains(c, 0.1, &g, sizeof g), STRATO_STATUS_OK);
+    CHECK(g.sample_time == 0.1 && g.observer == STRATO_OBSERVER_DISCRETE, "observer gains: T and observer");
+    CHECK(g.declared[0] == 1 && g.declared[2] == 1 && g.declared[3] == 0, "observer gains: the declared channels");
+    for (i = 0; i < 6; i++)
+        for (k = 0; k < 3; k++)
+            CHECK(sqrt(g.pole_re[i][k] * g.pole_re[i][k] + g.pole_im[i][k] * g.pole_im[i][k]) < 1.0 && g.pole_rate[i][k] > 0.0,
+                  "observer gains: every pole stable");
+    CHECK(fabs(g.pole_rate[4][1] - 20.0) < 0.1, "observer gains: omega_o's triple pole on an undeclared channel");
+    printf("0.4 m declared, T = 0.1 s: x: L = %.4g %.4g %.4g, pole rates %.3g %.3g %.3g rad/s\n", g.l1[0], g.l2[0], g.l3[0],
+           g.pole_rate[0][0], g.pole_rate[0][1], g.pole_rate[0][2]);
+    /* A known pattern, not the written struct: its padding bytes are indeterminate. */
+    memset(&g, 0x5A, sizeof g);
+    memcpy(&g_before, &g, sizeof g);
+    EXPECT(strato_controller_observer_gains(NULL, 0.1, &g, sizeof g), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_observer_gains(c, 0.1, NULL, sizeof g), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_observer_gains(c, 0.1, &g, sizeof g - 8), STRATO_STATUS_VERSION_MISMATCH);
+    EXPECT(strato_controller_observer_gains(c, 0.1, &g, sizeof g + 8), STRATO_STATUS_VERSION_MISMATCH);
+    EXPECT(strato_controller_observer_gains(c, 0.0, &g, sizeof g), STRATO_STATUS_INVALID_STEP);
+    EXPECT(strato_controller_observer_gains(c, -0.01, &g, sizeof g), STRATO_STATUS_INVALID_STEP);
+    EXPECT(strato_controller_observer_gains(c, NAN, &g, sizeof g), STRATO_STATUS_INVALID_STEP);
+    EXPECT(strato_controller_observer_gains(c, INFINITY, &g, sizeof g), STRATO_STATUS_INVALID_STEP);
+    CHECK(memcmp(&g, &g_before, sizeof g) == 0, "refused observer-gains requests write nothing");
+
+    /* The freshness mask: NULL first, then bits other than the two groups refused by name. */
+    memcpy(y, Y0, sizeof y);
+    EXPECT(strato_controller_step_fresh(NULL, 0.0, y, STRATO_FRESH_ALL, u), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh(c, 0.0, NULL, STRATO_FRESH_ALL, u), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh(c, 0.0, y, STRATO_FRESH_ALL, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh(c, 0.0, NULL, 4u, u), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh_at(NULL, 0.0, 0.01, y, STRATO_FRESH_ALL, u), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh_at(c, 0.0, 0.01, NULL, STRATO_FRESH_ALL, u), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh_at(c, 0.0, 0.01, y, STRATO_FRESH_ALL, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_controller_step_fresh(c, 0.0, y, STRATO_FRESH_ALL, u), STRATO_STATUS_OK);
+    EXPECT(strato_controller_step(twin, 0.0, y, u_twin), STRATO_STATUS_OK);
+    CHECK(memcmp(u, u_twin, sizeof u) == 0, "STRATO_FRESH_ALL is strato_controller_step");
+    before = take(c);
+    for (i = 0; i < 4; i++) {
+        for (k = 0; k < 6; k++) u[k] = 555.0;
+        EXPECT(strato_controller_step_fresh(c, 0.01, y, bad_masks[i], u), STRATO_STATUS_INVALID_ARGUMENT);
+        EXPECT(strato_controller_step_fresh_at(c, 0.01, 0.01, y, bad_masks[i], u), STRATO_STATUS_INVALID_ARGUMENT);
+        for (k = 0; k < 6; k++) CHECK(u[k] == 555.0, "u not written for a bad mask");
+        strato_controller_last_error(c, msg, sizeof msg);
+        sprintf(expected, "invalid fresh_mask = %#x: allowed a combination of STRATO_FRESH_POSITION (0x1) and STRATO_FRESH_ATTITUDE (0x2)",
+                (unsigned)bad_masks[i]);
+        CHECK(strcmp(msg, expected) == 0, "bad mask: last_error names fresh_mask and its value");
+    }
+    printf("fresh_mask = 0xffffffff -> %s: %s\n", strato_status_message(STRATO_STATUS_INVALID_ARGUMENT), msg);
+    /* A stale group's values must still be finite; a bad interval is refused as by step_at. */
+    y[4] = NAN;
+    EXPECT(strato_controller_step_fresh(c, 0.01, y, STRATO_FRESH_POSITION, u), STRATO_STATUS_NON_FINITE_INPUT);
+    y[4] = 0.0;
+    EXPECT(strato_controller_step_fresh_at(c, 0.01, 0.0, y, STRATO_FRESH_POSITION, u), STRATO_STATUS_INVALID_STEP);
+    after = take(c);
+    CHECK(memcmp(&before, &after, sizeof before) == 0, "controller unchanged by refused fresh steps");
+    EXPECT(strato_controller_step_fresh(c, 0.01, y, STRATO_FRESH_ATTITUDE, u), STRATO_STATUS_OK);
+    EXPECT(strato_controller_step_fresh(twin, 0.01, y, STRATO_FRESH_ATTITUDE, u_twin), STRATO_STATUS_OK);
+    CHECK(memcmp(u, u_twin, sizeof u) == 0, "after the refusals the next fresh step equals the twin's");
+    EXPECT(strato_controller_step_fresh(c, 0.02, y, 0u, u), STRATO_STATUS_OK);
+    strato_controller_free(twin);
+    strato_controller_free(c);
+
+    /* The RMS start of the metrics. */
+    EXPECT(strato_metrics_new_rms_from(0.01, NAN, &m), STRATO_STATUS_NON_FINITE_INPUT);
+    EXPECT(strato_metrics_new_rms_from(0.01, -INFINITY, &m), STRATO_STATUS_NON_FINITE_INPUT);
+    EXPECT(strato_metrics_new_rms_from(0.0, 100.0, &m), STRATO_STATUS_INVALID_STEP);
+    EXPECT(strato_metrics_new_rms_from(0.01, 100.0, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_metrics_init_rms_from(&mmem, sizeof mmem, 0.01, INFINITY, &m), STRATO_STATUS_NON_FINITE_INPUT);
+    EXPECT(strato_metrics_init_rms_from(&mmem, 4, 0.01, 100.0, &m), STRATO_STATUS_BAD_STORAGE);
+    EXPECT(strato_metrics_init_rms_from(NULL, sizeof mmem, 0.01, 100.0, &m), STRATO_STATUS_NULL_ARGUMENT);
+    CHECK(m == m_untouched, "no accumulator written by a refused RMS start");
+    EXPECT(strato_metrics_init_rms_from(&mmem, sizeof mmem, 0.01, -5.0, &m), STRATO_STATUS_OK);
+    strato_metrics_free(m);
+}
+
 static void status_messages(void) {
     int s;
     for (s = -3; s < 120; s++) {
@@ -622,6 +749,7 @@ int main(void) {
     config_versions();
     bad_intervals();
     caller_storage();
+    sensor_settings();
     status_messages();
     printf("bad_arguments: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;

@@ -7,8 +7,13 @@
  * (two builds of libstrato on two machines agree on every sample, not only on the end). run.sh
  * compares them with the native sampled simulation and across targets.
  *
- * Usage: closed_loop [duration_s] [bnftsmc|bsmc] [sample_time_s] [discrete|eso]
- *        (defaults: 200 bnftsmc 0.01 discrete: a flight computer's 100 Hz loop)
+ * Usage: closed_loop [duration_s] [bnftsmc|bsmc] [sample_time_s] [discrete|eso] [position_every]
+ *        (defaults: 200 bnftsmc 0.01 discrete 1: a flight computer's 100 Hz loop)
+ * With position_every = n > 1 the position group is a new measurement only every n-th sample
+ * (a 10 Hz GNSS under a 100 Hz loop for n = 10): the loop holds the last position fix in y and
+ * says so with strato_controller_step_fresh, as `strato simulate` does with `[sensors]
+ * position_rate = 1 / (n sample_time)`. rms_pos and rms_att are over the second half
+ * (t >= duration / 2), as the CLI reports them.
  * Time is accumulated as t += dt from 0.0, exactly as the native loop does.
  * Built with -DSTRATO_NO_STD (against the library built without std, which has no heap) the
  * handles live in static storage (strato_*_init) instead of on the heap (strato_*_new); the
@@ -83,6 +88,8 @@ static void print_result(const strato_metrics *m, const double x1[6], const doub
     for (i = 6; i < 8; i++) print_scalar(names[i], scalars[i]);
     print_array("peak_u", m->peak_u);
     print_array("tv_u", m->tv_u);
+    print_scalar("rms_pos", m->rms_pos);
+    print_scalar("rms_att", m->rms_att);
     print_scalar("final_position_error", sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
     printf("\"bits\": {");
     print_bits("scalars", scalars, 8, 0);
@@ -100,6 +107,7 @@ int main(int argc, char **argv) {
     const char *law = argc > 2 ? argv[2] : "bnftsmc";
     double dt = argc > 3 ? atof(argv[3]) : 0.01;
     const char *observer = argc > 4 ? argv[4] : "discrete";
+    long position_every = argc > 5 ? atol(argv[5]) : 1;
     strato_controller_config cfg;
     strato_airship_config plant_cfg;
     strato_config_error err;
@@ -107,7 +115,7 @@ int main(int argc, char **argv) {
     strato_airship *ship = NULL;
     strato_metrics_accumulator *acc = NULL;
     strato_metrics metrics;
-    double y[6], u[6] = {0}, e[6], x2_hat[6], t = 0.0;
+    double x1[6], y[6], u[6] = {0}, e[6], x2_hat[6], t = 0.0;
     long k, steps;
     int ok = 1;
     uint64_t trace = TRACE_START;
@@ -125,6 +133,10 @@ int main(int argc, char **argv) {
         fprintf(stderr, "closed_loop: unknown observer %s\n", observer);
         return 2;
     }
+    if (position_every < 1) {
+        fprintf(stderr, "closed_loop: position_every must be >= 1\n");
+        return 2;
+    }
     cfg.sample_time = dt;
 #ifdef STRATO_NO_STD
     static strato_controller_storage ctrl_storage;
@@ -132,11 +144,11 @@ int main(int argc, char **argv) {
     static strato_metrics_storage acc_storage;
 #define NEW_CONTROLLER(cfg, out, err) strato_controller_init(&ctrl_storage, sizeof ctrl_storage, cfg, out, err)
 #define NEW_AIRSHIP(cfg, out, err) strato_airship_init(&ship_storage, sizeof ship_storage, cfg, out, err)
-#define NEW_METRICS(dt, out) strato_metrics_init(&acc_storage, sizeof acc_storage, dt, out)
+#define NEW_METRICS(dt, rms_from, out) strato_metrics_init_rms_from(&acc_storage, sizeof acc_storage, dt, rms_from, out)
 #else
 #define NEW_CONTROLLER strato_controller_new
 #define NEW_AIRSHIP strato_airship_new
-#define NEW_METRICS strato_metrics_new
+#define NEW_METRICS strato_metrics_new_rms_from
 #endif
     if (NEW_CONTROLLER(&cfg, &ctrl, &err) != STRATO_STATUS_OK) {
         fprintf(stderr, "closed_loop: %s\n", err.message);
@@ -147,14 +159,27 @@ int main(int argc, char **argv) {
         fprintf(stderr, "closed_loop: %s\n", err.message);
         return 1;
     }
-    if (!check(NEW_METRICS(dt, &acc), "making the metrics accumulator")) return 1;
+    if (!check(NEW_METRICS(dt, 0.5 * duration, &acc), "making the metrics accumulator")) return 1;
 
     steps = (long)floor(duration / dt + 0.5);
     for (k = 0; k < steps && ok; k++) {
-        ok = check(strato_airship_x1(ship, y), "strato_airship_x1")
-            && check(strato_controller_step(ctrl, t, y, u), "strato_controller_step")
-            && check(strato_controller_e1(ctrl, e), "strato_controller_e1")
-            && check(strato_metrics_record(acc, t, e, u), "strato_metrics_record")
+        ok = check(strato_airship_x1(ship, x1), "strato_airship_x1");
+        if (position_every == 1) {
+            memcpy(y, x1, sizeof y);
+            ok = ok && check(strato_controller_step(ctrl, t, y, u), "strato_controller_step")
+                && check(strato_controller_e1(ctrl, e), "strato_controller_e1");
+        } else {
+            /* The GNSS: a new fix every position_every-th sample, else the last one held. The
+             * AHRS is new every sample. The metrics take the true error: the law's e1 of a
+             * stale sample is formed from the predicted position. */
+            uint32_t fresh = k % position_every == 0 ? STRATO_FRESH_ALL : STRATO_FRESH_ATTITUDE;
+            int i;
+            for (i = 0; i < 6; i++)
+                if (k == 0 || i >= 3 || (fresh & STRATO_FRESH_POSITION) != 0) y[i] = x1[i];
+            ok = ok && check(strato_controller_step_fresh(ctrl, t, y, fresh, u), "strato_controller_step_fresh")
+                && check(strato_controller_tracking_error(ctrl, t, x1, e), "strato_controller_tracking_error");
+        }
+        ok = ok && check(strato_metrics_record(acc, t, e, u), "strato_metrics_record")
             && check(strato_airship_step(ship, t, u, dt), "strato_airship_step");
         trace = digest(digest(trace, y), u);
         t += dt;

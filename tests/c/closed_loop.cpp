@@ -80,6 +80,37 @@ int check_refusal(strato::ControllerConfig cfg) {
     return 0;
 }
 
+// The sensor calls: a fresh step with every group new is step(); a mask with other bits is
+// refused (as a status or an exception) naming fresh_mask; the observer report of a declared
+// noise marks its channels.
+int check_sensors(strato::ControllerConfig cfg) {
+    cfg.measurement_noise[0] = cfg.measurement_noise[1] = cfg.measurement_noise[2] = 0.02;
+    strato::Controller a, b;
+    strato::Status s = strato::Controller::create(cfg, a);
+    if (!s || !(s = strato::Controller::create(cfg, b))) return fail("create with declared noise", s);
+    const strato::Vec6 y{-40.0, 460.0, -19960.0, 0.0, 0.0, 0.0};
+    strato::Vec6 u{}, v{};
+    if (!(s = a.step_fresh(0.0, y, STRATO_FRESH_ALL, u)) || !(s = b.step(0.0, y, v)) || u != v)
+        return fail("step_fresh(STRATO_FRESH_ALL) is step", s);
+    if (!(s = a.step_fresh_at(cfg.sample_time, cfg.sample_time, y, STRATO_FRESH_ATTITUDE, u))) return fail("step_fresh_at", s);
+#if STRATO_HPP_EXCEPTIONS
+    try {
+        (void)a.step_fresh(0.0, y, 4u, u);
+        return fail("a bad mask did not throw", strato::Status());
+    } catch (const strato::Error &e) {
+        if (e.status() != STRATO_STATUS_INVALID_ARGUMENT || std::strstr(e.what(), "fresh_mask = 0x4") == nullptr)
+            return fail(e.what(), e.status());
+    }
+#else
+    if (a.step_fresh(0.0, y, 4u, u) != STRATO_STATUS_INVALID_ARGUMENT
+        || std::strstr(a.last_error().data(), "fresh_mask = 0x4") == nullptr)
+        return fail("a bad mask", strato::Status());
+#endif
+    strato::ObserverGains g{};
+    if (!(s = a.observer_gains(0.1, g)) || g.declared[0] != 1 || g.declared[3] != 0) return fail("observer_gains", s);
+    return 0;
+}
+
 }  // namespace
 
 // Counting replacements of the global allocation functions (the nothrow and array forms call
@@ -105,7 +136,7 @@ int main(int argc, char **argv) {
     cfg.law = bsmc ? STRATO_LAW_BSMC : STRATO_LAW_BNFTSMC;
     cfg.observer = eso ? STRATO_OBSERVER_ESO : STRATO_OBSERVER_DISCRETE;
     cfg.sample_time = dt;
-    if (check_handles(cfg) != 0 || check_refusal(cfg) != 0) return 1;
+    if (check_handles(cfg) != 0 || check_refusal(cfg) != 0 || check_sensors(cfg) != 0) return 1;
     if (!(s = strato::default_config(plant_cfg))) return fail("airship config", s);
 
     strato::Controller ctrl;

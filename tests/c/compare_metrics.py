@@ -2,7 +2,7 @@
 """Compares two metrics JSON objects (closed_loop.c output and `strato simulate --json`).
 
 Usage: compare_metrics.py A.json B.json [--rel 1e-9] [--bits | --bits-only]
-Every metric key of Table 2 must be present in both; numbers must agree to the relative
+Every metric key of Table 2 and the RMS errors over the second half must be present in both; numbers must agree to the relative
 tolerance (0: exactly, i.e. bit for bit, since both sides print doubles that round-trip), and
 "never settled" (null) must be null on both sides. With --bits both must also carry the same
 "bits" object (closed_loop.c's hex of every final double); with --bits-only only that object is
@@ -13,7 +13,7 @@ import math
 import sys
 
 KEYS = ["iae_pos", "iae_att", "itae_pos", "itae_att", "ise_force", "ise_torque", "final_error",
-        "settle_1m", "settle_0p1m", "peak_u", "tv_u"]
+        "settle_1m", "settle_0p1m", "peak_u", "tv_u", "rms_pos", "rms_att"]
 
 
 def metrics_of(doc):

@@ -127,7 +127,7 @@ static void count_void(const char *fn) { (void)expect(STRATO_STATUS_OK, S_OK, fn
 
 /* ---- canaries ---- */
 typedef struct {
-    unsigned char bytes[1024]; /* larger than any struct written (strato_controller_config: 840) */
+    unsigned char bytes[1024]; /* larger than any struct written (strato_controller_config: 936) */
 } canary_buf;
 static void paint(canary_buf *b) { memset(b->bytes, CANARY, sizeof b->bytes); }
 static int untouched(const canary_buf *b, size_t from) {
@@ -191,7 +191,8 @@ typedef struct {
     size_t offset, count;
 } field;
 static const field controller_doubles[] = {
-    DOUBLE_FIELD(strato_controller_config, omega_o), DOUBLE_FIELD(strato_controller_config, l),
+    DOUBLE_FIELD(strato_controller_config, omega_o), DOUBLE_FIELD(strato_controller_config, measurement_noise),
+    DOUBLE_FIELD(strato_controller_config, disturbance_rate), DOUBLE_FIELD(strato_controller_config, l),
     DOUBLE_FIELD(strato_controller_config, h), DOUBLE_FIELD(strato_controller_config, a1),
     DOUBLE_FIELD(strato_controller_config, a2), DOUBLE_FIELD(strato_controller_config, a3),
     DOUBLE_FIELD(strato_controller_config, k1), DOUBLE_FIELD(strato_controller_config, k2),
@@ -204,7 +205,9 @@ static const field controller_doubles[] = {
     DOUBLE_FIELD(strato_controller_config, d_hat0)};
 static const size_t controller_ints[] = {offsetof(strato_controller_config, law), offsetof(strato_controller_config, observer),
                                          offsetof(strato_controller_config, switching),
+                                         offsetof(strato_controller_config, error_source),
                                          offsetof(strato_controller_config, reference_source)};
+#define CONTROLLER_INTS (sizeof controller_ints / sizeof controller_ints[0])
 static const field airship_doubles[] = {
     DOUBLE_FIELD(strato_airship_config, params), DOUBLE_FIELD(strato_airship_config, initial_x1),
     DOUBLE_FIELD(strato_airship_config, initial_nu), DOUBLE_FIELD(strato_airship_config, disturbance_scale),
@@ -231,7 +234,7 @@ static void make_controller_config(strato_controller_config *cfg) {
             mutate_doubles(cfg, controller_doubles, sizeof controller_doubles / sizeof controller_doubles[0]);
         } else {
             int32_t code = any_code();
-            memcpy((char *)cfg + controller_ints[below(4)], &code, sizeof code);
+            memcpy((char *)cfg + controller_ints[below(CONTROLLER_INTS)], &code, sizeof code);
         }
     }
     if (chance(5)) cfg->size = chance(50) ? 0 : cfg->size + (uint32_t)(1 + below(64)) * 8;
@@ -378,14 +381,27 @@ static void call_metrics_make(void) {
     double dt = any_interval();
     strato_status s;
     if (slot < 0) return;
-    if (chance(50)) {
+    unsigned which = below(4);
+    double rms_from = chance(70) ? unit() * 200.0 : any_double();
+    if (which == 0 || which == 1) {
         size_t size;
         void *mem = storage_for(&acc_mem[slot], strato_metrics_storage_size(), &size);
-        s = expect(strato_metrics_init(mem, size, dt, (strato_metrics_accumulator **)maybe(&out)),
-                   S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP) | BIT(STRATO_STATUS_BAD_STORAGE), "strato_metrics_init");
-    } else {
+        if (which == 0) {
+            s = expect(strato_metrics_init(mem, size, dt, (strato_metrics_accumulator **)maybe(&out)),
+                       S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP) | BIT(STRATO_STATUS_BAD_STORAGE), "strato_metrics_init");
+        } else {
+            s = expect(strato_metrics_init_rms_from(mem, size, dt, rms_from, (strato_metrics_accumulator **)maybe(&out)),
+                       S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP) | BIT(STRATO_STATUS_BAD_STORAGE) |
+                           BIT(STRATO_STATUS_NON_FINITE_INPUT),
+                       "strato_metrics_init_rms_from");
+        }
+    } else if (which == 2) {
         s = expect(strato_metrics_new(dt, (strato_metrics_accumulator **)maybe(&out)),
                    S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP), "strato_metrics_new");
+    } else {
+        s = expect(strato_metrics_new_rms_from(dt, rms_from, (strato_metrics_accumulator **)maybe(&out)),
+                   S_OK | S_NULL | BIT(STRATO_STATUS_INVALID_STEP) | BIT(STRATO_STATUS_NON_FINITE_INPUT),
+                   "strato_metrics_new_rms_from");
     }
     keep(s, out, sentinel, (void **)accs, slot, "metrics constructor");
 }
@@ -410,7 +426,9 @@ static void call_controller(void) {
     estimates before, after;
     strato_status s;
     size_t len;
-    unsigned which = below(17);
+    unsigned which = below(20);
+    /* A freshness mask: usually one of the four valid ones, sometimes any bits. */
+    uint32_t mask = chance(80) ? (uint32_t)below(4) : (uint32_t)next_u64();
     memset(&before, 0, sizeof before);
     paint(&b);
     any_vec6(y, 1);
@@ -419,19 +437,27 @@ static void call_controller(void) {
     case 0:
     case 1:
     case 2:
-    case 3: {
+    case 3:
+    case 15:
+    case 16: {
         double t = slot >= 0 && chance(90) ? ctrl_t[slot] : any_double();
+        const uint64_t stepping = S_OK | S_NULL | BIT(STRATO_STATUS_NON_FINITE_INPUT) | BIT(STRATO_STATUS_SINGULAR_ATTITUDE) |
+                                  BIT(STRATO_STATUS_DIVERGED);
         if (which < 2) {
-            s = expect(strato_controller_step(c, t, (const double *)maybe(y), (double *)maybe(b.bytes)),
-                       S_OK | S_NULL | BIT(STRATO_STATUS_NON_FINITE_INPUT) | BIT(STRATO_STATUS_SINGULAR_ATTITUDE) |
-                           BIT(STRATO_STATUS_DIVERGED),
+            s = expect(strato_controller_step(c, t, (const double *)maybe(y), (double *)maybe(b.bytes)), stepping,
                        "strato_controller_step");
-        } else {
+        } else if (which < 4) {
             s = expect(strato_controller_step_at(c, t, dt, (const double *)maybe(y), (double *)maybe(b.bytes)),
-                       S_OK | S_NULL | BIT(STRATO_STATUS_NON_FINITE_INPUT) | BIT(STRATO_STATUS_SINGULAR_ATTITUDE) |
-                           BIT(STRATO_STATUS_DIVERGED) | BIT(STRATO_STATUS_INVALID_STEP),
-                       "strato_controller_step_at");
+                       stepping | BIT(STRATO_STATUS_INVALID_STEP), "strato_controller_step_at");
+        } else if (which == 15) {
+            s = expect(strato_controller_step_fresh(c, t, (const double *)maybe(y), mask, (double *)maybe(b.bytes)),
+                       stepping | BIT(STRATO_STATUS_INVALID_ARGUMENT), "strato_controller_step_fresh");
+        } else {
+            s = expect(strato_controller_step_fresh_at(c, t, dt, (const double *)maybe(y), mask, (double *)maybe(b.bytes)),
+                       stepping | BIT(STRATO_STATUS_INVALID_STEP) | BIT(STRATO_STATUS_INVALID_ARGUMENT),
+                       "strato_controller_step_fresh_at");
         }
+        check(s != STRATO_STATUS_INVALID_ARGUMENT || mask > STRATO_FRESH_ALL, "strato_controller_step_fresh", "a valid mask refused");
         if (s == STRATO_STATUS_OK) {
             double u[6];
             int i, finite = 1;
@@ -439,7 +465,7 @@ static void call_controller(void) {
             for (i = 0; i < 6; i++) finite = finite && isfinite(u[i]);
             check(finite, "strato_controller_step", "u is finite");
             check(untouched(&b, sizeof u), "strato_controller_step", "wrote past u");
-            if (slot >= 0) ctrl_t[slot] = t + (which < 2 ? 1e-2 : dt);
+            if (slot >= 0) ctrl_t[slot] = t + (which < 2 || which == 15 ? 1e-2 : dt);
         } else {
             check(untouched(&b, 0), "strato_controller_step", "u written on failure");
             if (c != NULL) {
@@ -508,6 +534,23 @@ static void call_controller(void) {
                         &b, len);
         }
         return;
+    case 17: {
+        /* The observer-gains report: a size of another version, a bad sample time. */
+        size_t size = chance(85) ? sizeof(strato_observer_gains) : (size_t)below(1000);
+        double h = chance(70) ? (chance(50) ? 1e-2 : 0.1) : any_double();
+        s = expect(strato_controller_observer_gains(c, h, (strato_observer_gains *)maybe(b.bytes), size),
+                   S_OK | S_NULL | BIT(STRATO_STATUS_VERSION_MISMATCH) | BIT(STRATO_STATUS_INVALID_STEP),
+                   "strato_controller_observer_gains");
+        check(untouched(&b, s == STRATO_STATUS_OK ? sizeof(strato_observer_gains) : 0), "strato_controller_observer_gains", "out");
+        if (s == STRATO_STATUS_OK) {
+            strato_observer_gains g;
+            int i, finite = 1;
+            memcpy(&g, b.bytes, sizeof g);
+            for (i = 0; i < 6; i++) finite = finite && isfinite(g.l1[i]) && isfinite(g.l2[i]) && isfinite(g.l3[i]);
+            check(finite && g.sample_time == h, "strato_controller_observer_gains", "finite gains at the asked T");
+        }
+        return;
+    }
     default:
         RELEASE(strato_controller_free, c, ctrls, slot);
         return;
@@ -662,7 +705,7 @@ int main(int argc, char **argv) {
     printf("\n");
     /* Every exported function was called, and each returned OK at least once: the sequences
      * reach past the argument checks. */
-    check(tally_count == 45, "fuzz_api", "not every one of the 45 exported functions was called");
+    check(tally_count == 50, "fuzz_api", "not every one of the 50 exported functions was called");
     for (i = 0; i < tally_count; i++) check((tallies[i].seen & 1) != 0, tallies[i].name, "never succeeded");
     printf("fuzz_api: %ld failed checks\n", failures);
     return failures == 0 ? 0 : 1;

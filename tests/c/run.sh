@@ -3,7 +3,9 @@
 # at 1 kHz with the paper's ESO against `strato simulate` (bit for bit; shared and static linking,
 # and through the installed pkg-config files), the 5 Hz run ending DIVERGED, the header as C++17,
 # a program built against the version-1 header refused, valgrind memcheck, AddressSanitizer/UBSan,
-# the bad-argument program, and the C timing figures.
+# the bad-argument program, and the C timing figures. A 10 Hz GNSS under the 100 Hz loop
+# (strato_controller_step_fresh) against `strato simulate` with `[sensors] position_rate = 10`,
+# and a program built against the version-2 header refused.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -50,6 +52,7 @@ cc "${CFLAGS[@]}" $here/diverged.c -o "$out/diverged" "${SHARED[@]}"
 cc "${CFLAGS[@]}" $here/bench_step.c -o "$out/bench_step" "$release/libstrato.a" "${STATIC_LIBS[@]}"
 # old_header.c sees only the version-1 header (no -I ffi/include).
 cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header.c -o "$out/old_header" "${SHARED[@]}"
+cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header_v2.c -o "$out/old_header_v2" "${SHARED[@]}"
 c++ -std=c++17 -Wall -Wextra -Werror -pedantic -I ffi/include $here/header_cpp.cpp -o "$out/header_cpp" -L"$release" -lstrato -Wl,-rpath,"$release"
 # ldd's output is read whole before grep: with pipefail, `ldd | grep -q` fails when grep stops
 # reading early and ldd dies of SIGPIPE.
@@ -78,6 +81,17 @@ for law in bnftsmc bsmc; do
   "$out/closed_loop_static" 20 $law 0.001 eso > "$out/static_eso_$law.json"
   compare "1 kHz eso 20 s $law (shared) = strato simulate" "$out/shared_eso_$law.json" "$out/native_eso_$law.json"
   compare "1 kHz eso 20 s $law (static) = shared, bit for bit" "$out/static_eso_$law.json" "$out/shared_eso_$law.json" --bits
+done
+# A 10 Hz GNSS under the 100 Hz loop: the position group fresh every tenth sample and held in
+# between (strato_controller_step_fresh), the native run with `[sensors] position_rate = 10`.
+# (The file names the sampled measurement itself: [sensors] rates are checked against the file's
+# own settings, before the command line's.)
+printf 'measurement = "sampled"\ndt = 0.01\n\n[sensors]\nposition_rate = 10\n' > "$out/gnss_10hz.toml"
+for law in bnftsmc bsmc; do
+  strato simulate "$out/gnss_10hz.toml" --measurement sampled --dt 0.01 --duration 200 --json --law $law > "$out/native_gnss_$law.json" 2>/dev/null
+  "$out/closed_loop_shared" 200 $law 0.01 discrete 10 > "$out/shared_gnss_$law.json"
+  compare "10 Hz GNSS under 100 Hz, 200 s $law (strato_controller_step_fresh) = strato simulate position_rate = 10" \
+    "$out/shared_gnss_$law.json" "$out/native_gnss_$law.json"
 done
 
 # aarch64 Linux (the flight computers' other architecture): libstrato cross-built, the same
@@ -300,6 +314,7 @@ fi
 echo "[c] bad arguments, config versions"
 "$out/bad_arguments" && ok "bad_arguments" || fail "bad_arguments"
 "$out/old_header" && ok "a program built against the version-1 header is refused" || fail "old_header"
+"$out/old_header_v2" && ok "a program built against the version-2 header is refused" || fail "old_header_v2"
 
 echo "[c] API fuzzing: every exported function in random order with random arguments (fixed seed)"
 cc "${CFLAGS[@]}" $here/fuzz_api.c -o "$out/fuzz_api" "${SHARED[@]}"
@@ -341,6 +356,12 @@ fi
 "${VG[@]}" "$out/bad_arguments" > /dev/null && ok "valgrind bad_arguments" || fail "valgrind bad_arguments"
 "${VG[@]}" "$out/diverged" > /dev/null && ok "valgrind diverged" || fail "valgrind diverged"
 "${VG[@]}" "$out/old_header" > /dev/null && ok "valgrind old_header" || fail "valgrind old_header"
+"${VG[@]}" "$out/old_header_v2" > /dev/null && ok "valgrind old_header_v2" || fail "valgrind old_header_v2"
+if "${VG[@]}" "$out/closed_loop_shared" 20 bnftsmc 0.01 discrete 10 > "$out/valgrind_gnss.json"; then
+  ok "valgrind closed loop with a 10 Hz GNSS (strato_controller_step_fresh)"
+else
+  fail "valgrind closed loop with a 10 Hz GNSS"
+fi
 "${VG[@]}" "$out/fuzz_api" 2000 > /dev/null && ok "valgrind fuzz_api (2000 sequences)" || fail "valgrind fuzz_api"
 "$out/closed_loop_shared" 20 > "$out/c_20s.json"
 for bin in "$out/closed_loop_cpp_g++_0" "$out/closed_loop_cpp_clang++_1"; do
