@@ -216,6 +216,27 @@ mod tests {
     }
 
     #[test]
+    fn fast_sampling_approaches_the_butterworth_pattern() {
+        // For T -> 0 the steady-state filter of a triple integrator driven by white noise of
+        // intensity q^2, observed with noise of density sigma^2 T, has its poles on the
+        // third-order Butterworth pattern of radius w = (q^2 / (sigma^2 T))^(1/6): -w and
+        // w (-1/2 +- i sqrt(3)/2). The discrete poles z map to s = ln(z) / T.
+        let (t, sigma, q) = (1e-3, 0.4, 0.04);
+        let w = libm::pow(q * q / (sigma * sigma * t), 1.0 / 6.0);
+        let k = steady_state_gain(t, sigma, q).unwrap();
+        let poles = eigenvalues(&error_transition(t, &k));
+        let s: std::vec::Vec<(f64, f64)> =
+            poles.iter().map(|p| (libm::log(p.magnitude()) / t, libm::atan2(p.im, p.re) / t)).collect();
+        let want = [(-w, 0.0), (-w / 2.0, w * libm::sqrt(3.0) / 2.0), (-w / 2.0, -w * libm::sqrt(3.0) / 2.0)];
+        for (want_re, want_im) in want {
+            assert!(
+                s.iter().any(|(re, im)| (re - want_re).abs() < 0.01 * w && (im - want_im).abs() < 0.01 * w),
+                "{s:?} vs Butterworth radius {w}"
+            );
+        }
+    }
+
+    #[test]
     fn eigenvalues_of_the_triple_pole_gains() {
         // The pole-placement gains of the discrete observer put a triple pole at beta: the
         // eigenvalue routine must find it (the check the docs use against the Kalman gains).
