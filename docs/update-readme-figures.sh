@@ -20,5 +20,13 @@ new, n = re.subn(r"(<!-- paper-output:start -->\n```text\n).*?(```\n<!-- paper-o
 if n != 1:
     raise SystemExit("README.md needs exactly one paper-output block")
 open("README.md", "w").write(new)
+# docs/control.md's "Measurement noise" shows the "With real sensors" section of the output.
+control = open("docs/control.md").read()
+section = block[block.index("With real sensors:"):].rstrip() + "\n"
+new, n = re.subn(r"(<!-- real-sensors:start -->\n```text\n).*?(```\n<!-- real-sensors:end -->)",
+                 lambda m: m.group(1) + section + m.group(2), control, flags=re.S)
+if n != 1:
+    raise SystemExit("docs/control.md needs exactly one real-sensors block")
+open("docs/control.md", "w").write(new)
 PY
-echo "updated docs/paper-output.txt, docs/figures/ and the README block"
+echo "updated docs/paper-output.txt, docs/figures/, the README block and the real-sensors block of docs/control.md"

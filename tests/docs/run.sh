@@ -41,6 +41,7 @@ if [ ! -f "$paper/report.html" ]; then
     "diff -u docs/paper-output.txt '$out/paper-output.txt'"
 fi
 check "README.md shows docs/paper-output.txt" "python3 -c \"import sys; r=open('README.md').read(); b=open('docs/paper-output.txt').read(); sys.exit(0 if '<!-- paper-output:start -->\n\x60\x60\x60text\n' + b + '\x60\x60\x60\n<!-- paper-output:end -->' in r else 1)\""
+check "docs/control.md shows the real-sensors section of docs/paper-output.txt" "python3 -c \"import sys; c=open('docs/control.md').read(); b=open('docs/paper-output.txt').read(); b=b[b.index('With real sensors:'):].rstrip() + '\n'; sys.exit(0 if '<!-- real-sensors:start -->\n\x60\x60\x60text\n' + b + '\x60\x60\x60\n<!-- real-sensors:end -->' in c else 1)\""
 for f in $(cat docs/figures/LIST); do
   check "docs/figures/$f.svg is current (run docs/update-readme-figures.sh)" "cmp -s docs/figures/$f.svg '$paper/$f.svg'"
 done
