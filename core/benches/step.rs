@@ -40,6 +40,20 @@ fn controller_step(c: &mut Criterion) {
             });
         }
     }
+    // A declared noise (SBAS/AHRS) changes the gains, computed once per interval length, not
+    // the step: the same cost as the triple pole's.
+    let declared =
+        ControllerConfig { measurement_noise: [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017], ..ControllerConfig::default() };
+    let mut ctrl = TrackingController::new(&declared).unwrap();
+    let mut y = Vector6::new(-40.0, 460.0, -19960.0, 0.01, -0.02, 0.03);
+    let mut t = 0.0;
+    g.bench_function("bnftsmc discrete step, noise declared", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            y[0] += 1e-4;
+            black_box(ctrl.step(t, black_box(&y), 1e-3).unwrap())
+        })
+    });
     g.finish();
 }
 
