@@ -87,11 +87,11 @@ fn build<R: Copy>(
     let units = used
         .iter()
         .map(|u| {
-            let [kg, m, s, rad] = u.base();
             let nz = |x: i32| (x != 0).then_some(x);
             schema::Fmi2Unit {
                 name: u.name().into(),
-                base_unit: Some(schema::BaseUnit {
+                // m/s2.5 has a half-integer exponent, which <BaseUnit> cannot hold: name only.
+                base_unit: u.base().map(|[kg, m, s, rad]| schema::BaseUnit {
                     kg: nz(kg),
                     m: nz(m),
                     s: nz(s),

@@ -27,7 +27,7 @@ def get1(f, name):
     return f.fmu.getReal([f.vr[name]])[0]
 
 
-@pytest.mark.parametrize("name", ["y.x", "omega_o[3]"])
+@pytest.mark.parametrize("name", ["y.x", "omega_o[3]", "measurement_noise[2]", "disturbance_rate[6]"])
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_non_finite_set_real_is_discarded_and_the_value_kept(bad, name):
     c = Fmu(CTRL, "nan").init()
@@ -108,6 +108,10 @@ def test_bad_step_sizes_and_wrong_communication_points_are_refused(h):
     (CTRL, "r1[4]", 0.0, "invalid r1[4] = 0: allowed > 0"),
     (CTRL, "omega_o[1]", 0.0, "invalid omega_o[1] = 0: allowed omega_o > 0 rad/s (and finite)"),
     (CTRL, "omega_o[6]", -1.0, "invalid omega_o[6] = -1: allowed omega_o > 0 rad/s (and finite)"),
+    (CTRL, "measurement_noise[1]", -0.02, "invalid measurement_noise[1] = -0.02: allowed >= 0 and finite"),
+    (CTRL, "measurement_noise[6]", -1e-9, "invalid measurement_noise[6] = -0.000000001: allowed >= 0 and finite"),
+    (CTRL, "disturbance_rate[3]", 0.0, "invalid disturbance_rate[3] = 0: allowed disturbance_rate > 0 (and finite)"),
+    (CTRL, "disturbance_rate[4]", -8e-4, "invalid disturbance_rate[4] = -0.0008: allowed disturbance_rate > 0 (and finite)"),
 ])
 def test_out_of_range_parameter_fails_initialization_and_reset_recovers(path, name, value, text):
     f = Fmu(path, "param")
@@ -226,4 +230,30 @@ def test_null_arrays_and_null_instances_are_refused():
     assert c.raw("fmi2GetReal", None, 1, reals(0.0)) == ERROR
     assert "NULL vr array" in c.text()
     assert c.fmu._functions["fmi2DoStep"](None, c_double(0.0), c_double(1e-3), 1) == ERROR
+    c.free()
+
+
+@pytest.mark.parametrize("name,bad,allowed", [
+    ("measurement_noise[1]", -0.4, ">= 0 and finite"),
+    ("measurement_noise[5]", -1.0, ">= 0 and finite"),
+    ("disturbance_rate[2]", 0.0, "disturbance_rate > 0 (and finite)"),
+    ("disturbance_rate[6]", -1e-3, "disturbance_rate > 0 (and finite)"),
+])
+def test_the_declared_noise_parameters_are_tunable_and_a_bad_retune_keeps_the_old_values(name, bad, allowed):
+    # Tunable like omega_o: a valid value during the run is taken (the gains follow), an invalid
+    # one is an Error naming the variable, value and range, and the previous values stay.
+    c = Fmu(CTRL, "noise-tune").init()
+    c.fmu.doStep(0.0, 1e-2)
+    before = get1(c, name)
+    good = 0.4 if name.startswith("measurement_noise") else 0.05
+    c.fmu.setReal([c.vr[name]], [good])
+    assert get1(c, name) == good
+    assert c.raw("fmi2DoStep", c_double(1e-2), c_double(1e-2), 1) == OK
+    c.fmu.reset()
+    c.init()
+    c.fmu.doStep(0.0, 1e-2)
+    assert c.raw("fmi2SetReal", refs(c.vr[name]), 1, reals(bad)) == ERROR
+    text = f"invalid {name} = {bad:g}: allowed {allowed}; the previous values are kept"
+    assert [s for s, cat, m in c.messages if text in m] == [ERROR], c.messages
+    assert get1(c, name) == before
     c.free()

@@ -4,7 +4,7 @@
 //! saved state is a struct made of these ([`crate::model::Model::Saved`]); [`crate::snapshot`]
 //! frames it with the magic, format version, model identifier, GUID and checksum.
 use strato_core::schema::{controller_parameters, MODEL};
-use strato_core::{ControllerConfig, ControllerState, ModelParams, PlantState, ReferencePoint, Vector6};
+use strato_core::{ControllerConfig, ControllerState, Freshness, ModelParams, PlantState, ReferencePoint, Vector6};
 
 /// Bytes being written.
 #[derive(Debug, Default)]
@@ -229,9 +229,23 @@ codec_struct!(ControllerState {
     d_hat: Vector6,
     lambda1: Vector6,
     lambda2: Vector6,
-    interval: f64,
+    interval: [f64; 2],
 });
 codec_struct!(PlantState { x1: Vector6, nu: Vector6 });
+
+/// Which measurement groups are fresh: one byte, core's bit mask (bit 0 position, bit 1
+/// attitude); any other bit is a corrupt state.
+impl Codec for Freshness {
+    fn put(&self, w: &mut Writer) {
+        (self.bits() as u8).put(w);
+    }
+    fn take(r: &mut Reader) -> Result<Self, String> {
+        match u8::take(r)? {
+            b @ 0..=3 => Ok(Freshness::from_bits(u32::from(b))),
+            b => Err(format!("serialized state has a freshness byte {b}, not 0 to 3")),
+        }
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -256,7 +270,14 @@ mod tests {
         c.omega_o[3] = 7.25;
         c.nominal.m = 1234.5;
         round_trip(c);
-        round_trip(ControllerState { interval: 0.015, ..Default::default() });
+        round_trip(ControllerState { interval: [0.015, 0.1], ..Default::default() });
+        c.measurement_noise = [0.02, 0.02, 0.02, 0.0035, 0.0035, 0.017];
+        c.disturbance_rate[5] = 1e-3;
+        round_trip(c);
+        for bits in 0..4 {
+            round_trip(Freshness::from_bits(bits));
+        }
+        assert!(Freshness::take(&mut Reader::new(&[4])).unwrap_err().contains("freshness byte 4"));
         // A flag that is not 0 or 1, a truncated value, a non-finite parameter: refused, named.
         assert!(bool::take(&mut Reader::new(&[2])).unwrap_err().contains("flag byte 2"));
         assert!(f64::take(&mut Reader::new(&[0; 7])).unwrap_err().contains("truncated"));

@@ -1,7 +1,8 @@
 //! StratoController: the paper's sampled-data controller as an FMU model (fmu/README.md). Translates
 //! the FMI variables to a core `ControllerConfig` and `TrackingController` and calls only its
-//! sampled step: `TrackingController::output(t_k, y_k)` lazily (first get of u or err, or
-//! doStep; core caches it until t, y or the reference change) and `commit(H)` in doStep. After a
+//! sampled step: `TrackingController::output_fresh(t_k, y_k, fresh_k)` lazily (first get of u or
+//! err, or doStep; core caches it until t, y, the freshness inputs or the reference change) and
+//! `commit(H)` in doStep. After a
 //! step, u and err hold that step's sample until an input is set (`hold_output`, default true;
 //! fmu/README.md, "When u is computed"). No control logic here.
 use crate::model::{Model, ModelError};
@@ -9,8 +10,8 @@ use crate::variable::{Causality as C, Channels, Table, Unit, Value, Variability 
 use strato_core::controller::REACQUIRE_DISTANCE;
 use strato_core::schema::{self, Kind, Parameter, CONTROLLER, CONTROLLER_INITIAL, MODEL, REFERENCE_SOURCE_CODES};
 use strato_core::{
-    ConfigError, ControlOutput, ControllerConfig, ControllerState, InitialState, ModelParams, ReferencePoint,
-    ReferenceSource, SampledReference, TrackingController, Vector6, AXES, INPUTS,
+    ConfigError, ControlOutput, ControllerConfig, ControllerState, Freshness, InitialState, ModelParams, ObserverKind,
+    ReferencePoint, ReferenceSource, SampledReference, TrackingController, Vector6, AXES, INPUTS,
 };
 
 /// The start of the y inputs: the scenario's initial position and attitude, the same core
@@ -48,7 +49,12 @@ pub enum Role {
     ReferenceSource,
     /// Whether u and err hold the last sample until an input is set.
     HoldOutput,
+    /// Whether measurement group `.0` of y (0 = position, 1 = attitude) is a new measurement.
+    Fresh(usize),
 }
+
+/// The freshness inputs, by group (core's `Freshness::group` order).
+pub const FRESH_INPUTS: [&str; 2] = ["position_fresh", "attitude_fresh"];
 
 /// Number of controller settings in core's table (`schema::controller_parameters`).
 pub const SETTINGS: usize = CONTROLLER.len() + CONTROLLER_INITIAL.len();
@@ -71,6 +77,7 @@ fn enumeration_type(key: &str) -> &'static str {
         "law" => "Law",
         "observer" => "Observer",
         "switching" => "Switching",
+        "error_source" => "ErrorSource",
         _ => "Code",
     }
 }
@@ -85,6 +92,8 @@ pub struct ControllerModel {
     reference_source: i32,
     y: Vector6,
     reference: ReferencePoint,
+    // position_fresh and attitude_fresh: which groups of y are new measurements at this sample.
+    fresh: Freshness,
     controller: Option<TrackingController>,
     // The sampling advisory is logged once per instance.
     advised: bool,
@@ -174,15 +183,16 @@ impl ControllerModel {
         Ok(self.controller.as_mut().expect("built above"))
     }
 
-    /// The output of the sample at (`time`, y): core computes it once and caches it until t, y
-    /// or the reference change. With reference_source = 2 the ref.* inputs are the reference.
+    /// The output of the sample at (`time`, y, freshness): core computes it once and caches it
+    /// until t, y, the freshness or the reference change. With reference_source = 2 the ref.*
+    /// inputs are the reference.
     fn output(&mut self, time: f64) -> Result<&ControlOutput, ModelError> {
-        let (y, point, external) = (self.y, self.reference, self.external_reference());
+        let (y, fresh, point, external) = (self.y, self.fresh, self.reference, self.external_reference());
         let c = self.ensure_controller()?;
         if external {
             c.set_reference(ReferenceSource::External(SampledReference { point }))?;
         }
-        Ok(c.output(time, &y)?)
+        Ok(c.output_fresh(time, &y, fresh)?)
     }
 
     /// u and e1 as a get reports them: the held sample, else the sample at (`time`, y).
@@ -295,6 +305,27 @@ impl Model for ControllerModel {
             "",
             Role::HoldOutput,
         );
+        // After every other row, so that the value references of the rows above stay those of
+        // earlier versions (hold_output is Boolean 0).
+        let what = ["position (y.x, y.y, y.z: a new GNSS fix)", "attitude (y.phi, y.theta, y.psi: a new AHRS output)"];
+        for (g, name) in FRESH_INPUTS.iter().enumerate() {
+            t.push(
+                *name,
+                C::Input,
+                V::Discrete,
+                Unit::One,
+                Value::Boolean(true),
+                format!(
+                    "true: the {} inputs are a new measurement at this communication point (the observer corrects \
+                     that group with the gains of the time since its last fresh sample); false: they are stale (a \
+                     sensor slower than the communication step, an outage), the group is only predicted and its \
+                     estimate stands in for it in the law",
+                    what[g]
+                ),
+                "",
+                Role::Fresh(g),
+            );
+        }
         t
     }
 
@@ -312,6 +343,7 @@ impl Model for ControllerModel {
             config,
             y: y0(),
             reference: ReferencePoint::default(),
+            fresh: Freshness::ALL,
             controller: None,
             advised: false,
             hold_output: true,
@@ -334,12 +366,13 @@ impl Model for ControllerModel {
             Role::Code(k) => return Ok(Value::Integer(self.codes[k])),
             Role::ReferenceSource => return Ok(Value::Integer(self.reference_source)),
             Role::HoldOutput => return Ok(Value::Boolean(self.hold_output)),
+            Role::Fresh(g) => return Ok(Value::Boolean(self.fresh.group(g))),
         }))
     }
 
     fn set(&mut self, role: Role, value: Value) {
         // A new input value is a new measurement: the next get samples it.
-        if matches!(role, Role::Y(_) | Role::RefPos(_) | Role::RefVel(_) | Role::RefAcc(_)) {
+        if matches!(role, Role::Y(_) | Role::RefPos(_) | Role::RefVel(_) | Role::RefAcc(_) | Role::Fresh(_)) {
             self.held = None;
         }
         match (role, value) {
@@ -352,6 +385,8 @@ impl Model for ControllerModel {
             (Role::Code(k), Value::Integer(v)) => self.codes[k] = v,
             (Role::ReferenceSource, Value::Integer(v)) => self.reference_source = v,
             (Role::HoldOutput, Value::Boolean(v)) => self.hold_output = v,
+            (Role::Fresh(0), Value::Boolean(v)) => self.fresh.position = v,
+            (Role::Fresh(_), Value::Boolean(v)) => self.fresh.attitude = v,
             // Outputs and kind mismatches are refused by the glue before reaching here.
             _ => {}
         }
@@ -364,6 +399,21 @@ impl Model for ControllerModel {
     fn initialize(&mut self, _start_time: f64) -> Result<(), ModelError> {
         self.ensure_controller()?;
         Ok(())
+    }
+
+    /// The discrete observer's effective gains and closed-loop poles per channel (core's
+    /// `observer_report`) at the DefaultExperiment's step: the communication step is not known
+    /// before the first fmi2DoStep (each correction then uses the gains of its own interval).
+    fn initialization_report(&self) -> Vec<String> {
+        let Some(c) = &self.controller else { return Vec::new() };
+        if c.config().observer != ObserverKind::Discrete {
+            return vec![format!(
+                "observer = eso: the paper's ESO (l = {}, h = {}, a1 = {}, a2 = {}, a3 = {}); measurement_noise and \
+                 disturbance_rate are not used",
+                self.config.l, self.config.h, self.config.a1, self.config.a2, self.config.a3
+            )];
+        }
+        observer_report_lines(c, Self::STEP_SIZE, "the DefaultExperiment's stepSize")
     }
 
     fn retune(&mut self) -> Result<(), ModelError> {
@@ -416,6 +466,7 @@ impl Model for ControllerModel {
             reference_source: self.reference_source,
             y: self.y,
             reference: self.reference,
+            fresh: self.fresh,
             advised: self.advised,
             hold_output: self.hold_output,
             held: self.held,
@@ -433,6 +484,7 @@ impl Model for ControllerModel {
             reference_source: s.reference_source,
             y: s.y,
             reference: s.reference,
+            fresh: s.fresh,
             controller: None,
             advised: s.advised,
             hold_output: s.hold_output,
@@ -447,8 +499,82 @@ impl Model for ControllerModel {
     }
 }
 
+/// x to six significant digits, trailing zeros dropped (exponent form far from 1).
+fn sig(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-4..6).contains(&e) {
+        return format!("{x:.5e}");
+    }
+    let text = format!("{x:.*}", (5 - e).max(0) as usize);
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// The log lines of core's observer report at sample time `t` (`which` says where t comes from):
+/// a header, then per channel where its gains come from, L1, L2, L3, the three closed-loop poles
+/// of its error system, |z| and the equivalent continuous rates -ln|z| / T. One message per
+/// channel keeps each under the 1 kB some importers' loggers buffer.
+pub fn observer_report_lines(c: &TrackingController, t: f64, which: &str) -> Vec<String> {
+    let r = c.observer_report(t);
+    let cfg = c.config();
+    let mut lines = vec![format!(
+        "discrete observer gains and closed-loop poles at the sample time T = {} s ({which}; each correction uses \
+         the gains of the interval since that group's last fresh measurement), per channel:",
+        r.sample_time
+    )];
+    let noise_unit = ["m", "m", "m", "rad", "rad", "rad"];
+    let rate_unit = ["m/s2.5", "m/s2.5", "m/s2.5", "rad/s2.5", "rad/s2.5", "rad/s2.5"];
+    for (i, axis) in AXES.iter().enumerate() {
+        let source = if r.declared[i] {
+            format!(
+                "measurement_noise[{n}] = {} {}, disturbance_rate[{n}] = {} {} (steady-state Kalman gains)",
+                cfg.measurement_noise[i],
+                noise_unit[i],
+                cfg.disturbance_rate[i],
+                rate_unit[i],
+                n = i + 1
+            )
+        } else {
+            format!("omega_o[{}] = {} rad/s (no measurement noise declared: triple pole)", i + 1, cfg.omega_o[i])
+        };
+        let poles = r.poles[i];
+        let z: Vec<String> = poles
+            .iter()
+            .map(|p| {
+                if p.im == 0.0 {
+                    sig(p.re)
+                } else if p.im > 0.0 {
+                    format!("{}+{}i", sig(p.re), sig(p.im))
+                } else {
+                    format!("{}-{}i", sig(p.re), sig(-p.im))
+                }
+            })
+            .collect();
+        let mags: Vec<String> = poles.iter().map(|p| sig(p.magnitude())).collect();
+        let rates: Vec<String> = poles.iter().map(|p| sig(p.rate(r.sample_time))).collect();
+        lines.push(format!(
+            "channel {axis}: {source}; L1 = {}, L2 = {} 1/s, L3 = {} 1/s2; poles z = {} (|z| = {}; equivalent rates \
+             -ln|z|/T = {} rad/s)",
+            sig(r.gains.l1[i]),
+            sig(r.gains.l2[i]),
+            sig(r.gains.l3[i]),
+            z.join(", "),
+            mags.join(", "),
+            rates.join(", ")
+        ));
+    }
+    lines
+}
+
 /// What an FMU state holds of the controller: every value set (the configuration as core's
-/// table lists it, the codes as set, y and the external reference), whether the advisory was
+/// table lists it, the codes as set, y, the external reference and the freshness inputs), whether
+/// the advisory was
 /// logged, and the controller once built.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SavedController {
@@ -462,6 +588,8 @@ pub struct SavedController {
     pub y: Vector6,
     /// The ref.* inputs.
     pub reference: ReferencePoint,
+    /// position_fresh and attitude_fresh.
+    pub fresh: Freshness,
     /// The sampling advisory was logged.
     pub advised: bool,
     /// hold_output as set.
@@ -472,8 +600,8 @@ pub struct SavedController {
     pub controller: Option<SavedTracking>,
 }
 
-/// A built controller's state: the a-priori estimate, the auxiliary system, the last committed
-/// interval, and whether x1_hat was initialised from a measurement.
+/// A built controller's state: the a-priori estimate, the auxiliary system, per measurement group
+/// the time since its last correction, and whether x1_hat was initialised from a measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SavedTracking {
     /// x1_hat has been initialised.
@@ -489,6 +617,7 @@ crate::codec_struct!(SavedController {
     reference_source: i32,
     y: Vector6,
     reference: ReferencePoint,
+    fresh: Freshness,
     advised: bool,
     hold_output: bool,
     held: Option<HeldSample>,
@@ -510,6 +639,7 @@ impl crate::model::Feedthrough for ControllerModel {
 mod tests {
     use super::*;
     use crate::codec::{Codec, Reader, Writer};
+    use crate::model::Feedthrough;
     use crate::variable::Kind;
 
     #[test]
@@ -572,7 +702,7 @@ mod tests {
         m.initialize(0.0).unwrap();
         m.do_step(0.0, 0.015).unwrap();
         let saved = m.save();
-        assert_eq!(saved.controller.unwrap().state.interval, 0.015);
+        assert_eq!(saved.controller.unwrap().state.interval, [0.015; 2]);
         let mut w = Writer::default();
         saved.put(&mut w);
         let back = SavedController::take(&mut Reader::new(&w.bytes)).unwrap();
@@ -632,6 +762,125 @@ mod tests {
         m.set(Role::Setting(omega, 4), Value::Real(-1.0));
         let e = m.initialize(0.0).unwrap_err().to_string();
         assert!(e.starts_with("invalid omega_o[5] = -1: allowed"), "{e}");
+    }
+
+    fn fresh_role(name: &str) -> Role {
+        ControllerModel::table().by_name(name).unwrap().role
+    }
+
+    #[test]
+    fn the_freshness_inputs_are_core_s_freshness_and_the_state_keeps_them() {
+        // 100 Hz with position stale on nine samples of ten: every command equals core's
+        // output_fresh with the same mask, bit for bit; the state carries the mask and the two
+        // intervals (position: the time since its last fix).
+        let (position, attitude) = (fresh_role("position_fresh"), fresh_role("attitude_fresh"));
+        assert_eq!((position, attitude), (Role::Fresh(0), Role::Fresh(1)));
+        let t = ControllerModel::table();
+        for name in FRESH_INPUTS {
+            let v = t.by_name(name).unwrap();
+            assert_eq!((v.causality, v.variability, v.start), (C::Input, V::Discrete, Some(Value::Boolean(true))));
+        }
+        assert!(ControllerModel::dependencies("u.Mz").contains(&"position_fresh".to_string()));
+        assert!(ControllerModel::dependencies("err.x").contains(&"attitude_fresh".to_string()));
+        assert!(ControllerModel::dependencies("est.dx").is_empty());
+        let mut m = ControllerModel::new();
+        m.initialize(0.0).unwrap();
+        let mut core = TrackingController::new(&ControllerConfig::default()).unwrap();
+        let h = 0.01;
+        for k in 0..60 {
+            let time = k as f64 * h;
+            let y = y0() + Vector6::new(0.3 * time, -0.1 * time, 0.02, 1e-3, 0.0, 2e-3 * time);
+            let fresh = Freshness { position: k % 10 == 0, attitude: k % 3 != 1 };
+            for i in 0..6 {
+                m.set(Role::Y(i), Value::Real(y[i]));
+            }
+            m.set(position, Value::Boolean(fresh.position));
+            m.set(attitude, Value::Boolean(fresh.attitude));
+            let want = *core.output_fresh(time, &y, fresh).unwrap();
+            for i in 0..6 {
+                assert_eq!(m.get(Role::U(i), time).unwrap(), Value::Real(want.u[i]), "u[{i}] at sample {k}");
+                assert_eq!(m.get(Role::Err(i), time).unwrap(), Value::Real(want.e1[i]));
+            }
+            m.do_step(time, h).unwrap();
+            core.commit(h).unwrap();
+        }
+        // Sample 59: position last fresh at 50, attitude fresh.
+        let saved = m.save();
+        assert_eq!(saved.fresh, Freshness { position: false, attitude: true });
+        let interval = saved.controller.unwrap().state.interval;
+        assert!((interval[0] - 0.1).abs() < 1e-12 && interval[1] == h, "{interval:?}");
+        let mut w = Writer::default();
+        saved.put(&mut w);
+        assert_eq!(SavedController::take(&mut Reader::new(&w.bytes)).unwrap(), saved);
+        // Setting a freshness input is a new sample: the held one is dropped.
+        assert!(m.held.is_some());
+        m.set(position, Value::Boolean(true));
+        assert!(m.held.is_none());
+    }
+
+    #[test]
+    fn the_initialization_report_is_core_s_observer_report() {
+        let mut m = ControllerModel::new();
+        assert!(m.initialization_report().is_empty(), "nothing before the controller is built");
+        m.initialize(0.0).unwrap();
+        let lines = m.initialization_report();
+        assert_eq!(lines.len(), 7, "{lines:#?}");
+        assert!(lines[0].contains("T = 0.01 s (the DefaultExperiment's stepSize;"), "{}", lines[0]);
+        let r = m.controller.as_ref().unwrap().observer_report(0.01);
+        // The default: triple pole at exp(-omega_o T) = exp(-0.2) on every channel.
+        assert!(
+            lines[1].starts_with("channel x: omega_o[1] = 20 rad/s (no measurement noise declared"),
+            "{}",
+            lines[1]
+        );
+        assert!(lines[1].contains(&format!("L1 = {},", sig(r.gains.l1[0]))), "{}", lines[1]);
+        // A triple root comes out of the cubic to about eps^(1/3) (1e-5): core's numbers as they are.
+        for p in r.poles[0] {
+            assert!((p.magnitude() - (-0.2f64).exp()).abs() < 1e-4 && (p.rate(0.01) - 20.0).abs() < 0.01, "{p:?}");
+        }
+        let z = r.poles[0].iter().map(|p| sig(p.magnitude())).collect::<Vec<_>>().join(", ");
+        assert!(lines[1].contains(&format!("(|z| = {z};")), "{}", lines[1]);
+        // A declared noise on x: Kalman gains, named with their parameters, other than the default.
+        let noise = (0..SETTINGS).find(|&k| setting(k).key == "measurement_noise").unwrap();
+        let mut d = ControllerModel::new();
+        d.set(Role::Setting(noise, 0), Value::Real(0.02));
+        d.initialize(0.0).unwrap();
+        let declared = d.initialization_report();
+        let rd = d.controller.as_ref().unwrap().observer_report(0.01);
+        assert!(rd.declared[0] && !rd.declared[1]);
+        assert_ne!(rd.gains.l1[0], r.gains.l1[0]);
+        assert!(declared[1].starts_with(
+            "channel x: measurement_noise[1] = 0.02 m, disturbance_rate[1] = 0.04 m/s2.5 (steady-state Kalman gains)"
+        ));
+        assert!(declared[1].contains(&format!("L1 = {},", sig(rd.gains.l1[0]))), "{}", declared[1]);
+        assert_eq!(declared[2], lines[2], "the other channels keep omega_o");
+        // Each message stays under the 1 kB an importer's logger may buffer.
+        assert!(declared.iter().chain(&lines).all(|l| l.len() < 1000));
+        let mut eso = ControllerModel::new();
+        eso.set(code("observer"), Value::Integer(1));
+        eso.initialize(0.0).unwrap();
+        assert_eq!(eso.initialization_report().len(), 1);
+        assert_eq!(
+            (sig(0.818730753), sig(596.2361), sig(1e-7), sig(20.0)),
+            ("0.818731".into(), "596.236".into(), "1.00000e-7".into(), "20".into())
+        );
+    }
+
+    #[test]
+    fn the_new_observer_parameters_are_refused_outside_their_range() {
+        // Core's table and message: the key with its channel, the value, the allowed range.
+        let key = |name: &str| (0..SETTINGS).find(|&k| setting(k).key == name).unwrap();
+        for (name, channel, value, allowed) in [
+            ("measurement_noise", 0, -0.1, ">= 0 and finite"),
+            ("measurement_noise", 5, -1e-9, ">= 0 and finite"),
+            ("disturbance_rate", 2, 0.0, "disturbance_rate > 0 (and finite)"),
+            ("disturbance_rate", 4, -3.0, "disturbance_rate > 0 (and finite)"),
+        ] {
+            let mut m = ControllerModel::new();
+            m.set(Role::Setting(key(name), channel), Value::Real(value));
+            let e = m.initialize(0.0).unwrap_err().to_string();
+            assert_eq!(e, format!("invalid {name}[{}] = {value}: allowed {allowed}", channel + 1));
+        }
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! is logged (logStatusWarning) and the call returns fmi2OK; no call returns fmi2Warning. A failure that
 //! leaves no consistent model (invalid parameters at initialisation or re-tuning) moves the
 //! instance to the Error state, from which fmi2Reset or fmi2SetFMUstate recover.
-use crate::logger::Logger;
+use crate::logger::{Category, Logger};
 use crate::machine::{describe, Function, Phase};
 use crate::model::{Model, ModelError};
 use crate::snapshot::Snapshot;
@@ -151,6 +151,11 @@ impl<M: Model> Instance<M> {
         match self.model.initialize(self.start_time) {
             Ok(()) => {
                 self.phase = Phase::StepComplete;
+                if self.logger.enabled(Category::Events) {
+                    for line in self.model.initialization_report() {
+                        self.logger.event(&format!("{}: {line}", Function::ExitInitializationMode.name()));
+                    }
+                }
                 self.logger.event("initialization done; ready to step");
                 OK
             }

@@ -62,6 +62,11 @@ pub trait Model: Clone + Send + Sized + 'static {
     fn parameters_changed(&mut self);
     /// ExitInitializationMode: validates every parameter and builds the core objects.
     fn initialize(&mut self, start_time: f64) -> Result<(), ModelError>;
+    /// What the model reports once initialised (logged with category logEvents and status
+    /// fmi2OK, one message per line; computed only when that category is on).
+    fn initialization_report(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// A tunable parameter changed during the run: rebuild keeping the state, or refuse.
     fn retune(&mut self) -> Result<(), ModelError>;
     /// One communication step [t, t + h). Returns an advisory to log, if any (the step itself

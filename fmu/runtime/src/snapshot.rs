@@ -14,8 +14,11 @@ pub const MAGIC: [u8; 16] = *b"STRATO-FMU-STATE";
 /// Format version (bump when the layout changes). 2: the controller's state carries the last
 /// committed interval. 3: typed states through one codec (flags are bytes, optional parts
 /// tagged, parameters in the order of core's parameter table). 4: the controller's hold_output
-/// and its held sample; the airship's values before its built flag.
-pub const VERSION: u32 = 4;
+/// and its held sample; the airship's values before its built flag. 5: the controller's state
+/// carries the interval since the last correction per measurement group (two reals, core's
+/// `ControllerState.interval`), its configuration the parameters measurement_noise[1..6] and
+/// disturbance_rate[1..6] (core's table), and the freshness inputs (one byte, core's bit mask).
+pub const VERSION: u32 = 5;
 
 /// Everything an instance needs to resume: FMI phase, time, the model (variables and state).
 #[derive(Debug, Clone)]

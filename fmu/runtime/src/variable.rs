@@ -165,11 +165,16 @@ pub enum Unit {
     PerRadian,
     /// 1/s (gains of a rate).
     PerSecond,
+    /// m/s2.5 = m/s^2 per sqrt(s): the intensity of a random walk of an acceleration
+    /// (`disturbance_rate` on position).
+    MetrePerSecond2p5,
+    /// rad/s2.5 = rad/s^2 per sqrt(s) (`disturbance_rate` on attitude).
+    RadianPerSecond2p5,
 }
 
 impl Unit {
     /// Every unit, in `<UnitDefinitions>` order.
-    pub const ALL: [Unit; 15] = [
+    pub const ALL: [Unit; 17] = [
         Unit::Metre,
         Unit::Radian,
         Unit::MetrePerSecond,
@@ -185,6 +190,8 @@ impl Unit {
         Unit::Second,
         Unit::PerRadian,
         Unit::PerSecond,
+        Unit::MetrePerSecond2p5,
+        Unit::RadianPerSecond2p5,
     ];
 
     /// Units of x1 (position, attitude) per axis x, y, z, phi, theta, psi.
@@ -238,6 +245,8 @@ impl Unit {
             Unit::Second => "s",
             Unit::PerRadian => "1/rad",
             Unit::PerSecond => "1/s",
+            Unit::MetrePerSecond2p5 => "m/s2.5",
+            Unit::RadianPerSecond2p5 => "rad/s2.5",
         }
     }
 
@@ -260,12 +269,16 @@ impl Unit {
             Unit::Second => "Time",
             Unit::PerRadian => "PerAngle",
             Unit::PerSecond => "Frequency",
+            Unit::MetrePerSecond2p5 => "DisturbanceRate",
+            Unit::RadianPerSecond2p5 => "AngularDisturbanceRate",
         }
     }
 
-    /// SI base-unit exponents (kg, m, s, rad).
-    pub fn base(self) -> [i32; 4] {
-        match self {
+    /// SI base-unit exponents (kg, m, s, rad); None where an exponent is not an integer (FMI 2's
+    /// `<BaseUnit>` has integer exponents only: s^-2.5 cannot be written, so those units are
+    /// declared by name alone).
+    pub fn base(self) -> Option<[i32; 4]> {
+        Some(match self {
             Unit::One => [0, 0, 0, 0],
             Unit::Metre => [0, 1, 0, 0],
             Unit::Radian => [0, 0, 0, 1],
@@ -282,7 +295,8 @@ impl Unit {
             Unit::Second => [0, 0, 1, 0],
             Unit::PerRadian => [0, 0, 0, -1],
             Unit::PerSecond => [0, 0, -1, 0],
-        }
+            Unit::MetrePerSecond2p5 | Unit::RadianPerSecond2p5 => return None,
+        })
     }
 }
 

@@ -6,9 +6,16 @@
 //! `native-grid LAW OBSERVER N H...` prints the native reference of a co-simulation on a time
 //! grid instead: `Simulation::step_over` in `sampled` mode (plant substeps = the controller's
 //! max_step, as the airship FMU's default), N samples with the steps H... in turn.
+//!
+//! `native-scenario FILE N` prints the native run of a scenario file (TOML, as `strato simulate`
+//! reads it; `[sensors]` included) over N samples of its dt, with each sample's measurement noise
+//! and freshness, for a master that reproduces it through the FMUs.
 use fmi::fmi2::instance::{CoSimulation, Common};
 use std::time::Instant;
-use strato_core::{ControllerConfig, Law, Measurement, ObserverKind, Scenario, Simulation, TrackingController, Vector6};
+use strato_core::noise::NoiseSource;
+use strato_core::{
+    ControllerConfig, Law, Measurement, ObserverKind, Scenario, Simulation, TrackingController, Vector6,
+};
 use strato_fmu_import::{controller, measurement};
 
 /// One line per sample: t, x1, nu (before the step), sat(u), e1, as the hexadecimal bits of each
@@ -43,6 +50,43 @@ fn native_grid(args: &[String]) {
                 }
                 out.push_str(&hex(&row));
                 out.push('\n');
+            }
+            Err(e) => {
+                out.push_str(&format!("refused {:016x} {e}\n", t.to_bits()));
+                print!("{out}");
+                return;
+            }
+        }
+    }
+    let p = sim.plant_state();
+    let mut end: Vec<f64> = p.x1.iter().copied().collect();
+    end.extend(p.nu.iter());
+    out.push_str(&format!("end {}\n", hex(&end)));
+    print!("{out}");
+}
+
+/// As `native_grid`, each row followed by the noise n_k the sample added to x1 (the measurement
+/// is x1 + n_k where its group is fresh) and `f<bits>`, core's freshness mask of the sample.
+fn native_scenario(args: &[String]) {
+    let text = std::fs::read_to_string(&args[0]).expect("the scenario file");
+    let scenario: Scenario = toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", args[0]));
+    scenario.validate().unwrap_or_else(|e| panic!("{}: {e}", args[0]));
+    let n: u64 = args[1].parse().expect("N");
+    let mut sim = Simulation::new(&scenario).expect("a valid scenario");
+    // The same source, drawn once per sample in the same order, as the simulation draws it.
+    let mut noise = NoiseSource::new(scenario.measurement_noise());
+    let hex = |v: &[f64]| v.iter().map(|x| format!("{:016x}", x.to_bits())).collect::<Vec<_>>().join(" ");
+    let mut out = String::new();
+    for k in 0..n {
+        let t = sim.time();
+        match sim.step() {
+            Ok(s) => {
+                let mut row = vec![s.t];
+                for v in [&s.x1, &s.nu, &s.u, &s.e1, &noise.draw()] {
+                    row.extend(v.iter());
+                }
+                let fresh = scenario.sensors.fresh_at(k, t, scenario.dt).bits();
+                out.push_str(&format!("{} f{fresh}\n", hex(&row)));
             }
             Err(e) => {
                 out.push_str(&format!("refused {:016x} {e}\n", t.to_bits()));
@@ -102,6 +146,9 @@ fn main() {
     }
     if args.get(1).map(String::as_str) == Some("native-grid") {
         return native_grid(&args[2..]);
+    }
+    if args.get(1).map(String::as_str) == Some("native-scenario") {
+        return native_scenario(&args[2..]);
     }
     // Short blocks, many rounds, minimum per kind: robust against other load on the machine.
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(20_000);
