@@ -2,9 +2,12 @@
 //! (the packaged StratoAirship, or the user's own airship exporting the six x1 outputs and the
 //! six force/torque inputs). The master is the native `sampled` loop of docs/scenario.md with the
 //! FMUs in place of core's controller and plant: at t_k it reads x1 from the plant, adds core's
-//! measurement noise, gives the controller y_k and the scenario's reference (reference_source =
-//! 2), hands sat(u_k) to the plant and steps both over dt, plant first. The tracking error, the
-//! metrics, the divergence check and the row are core's and the native campaign's.
+//! measurement noise (`[sensors]`' or `[noise]`'s, as core's Simulation draws it), samples it as
+//! the scenario's sensors do (core's `Sensors::sample`: a stale group holds its last measurement)
+//! and gives the controller y_k, `position_fresh`/`attitude_fresh` and the scenario's reference
+//! (reference_source = 2), hands sat(u_k) to the plant and steps both over dt, plant first. The
+//! tracking error, the metrics, the divergence check and the row are core's and the native
+//! campaign's.
 use crate::campaign::Case;
 use crate::campaign_run::Stepper;
 use crate::fmi2::{Fmu, Instance};
@@ -13,13 +16,15 @@ use std::path::Path;
 use strato_core::noise::NoiseSource;
 use strato_core::schema;
 use strato_core::{
-    ControllerConfig, Disturbance, Helix, Measurement, Metrics, MetricsAccumulator, Reference, Scenario, Vector6, AXES,
-    INPUTS,
+    ControllerConfig, Disturbance, Helix, Measurement, Metrics, MetricsAccumulator, Reference, Scenario, Sensors,
+    Simulation, Vector6, AXES, INPUTS,
 };
 
 /// The plant's initial-state parameters, x1(0) then nu(0) (the packaged airship's names).
 const INITIAL: [&str; 12] = ["x0", "y0", "z0", "phi0", "theta0", "psi0", "u0", "v0", "w0", "p0", "q0", "r0"];
 const REFERENCE: [&str; 3] = ["ref.", "ref.d", "ref.dd"];
+/// The controller's freshness inputs, by group (core's `Freshness::group` order).
+const FRESH: [&str; 2] = ["position_fresh", "attitude_fresh"];
 
 /// The controller FMU, the plant FMU and the plant's variable names.
 pub struct FmuPair {
@@ -139,6 +144,16 @@ impl FmuPair {
                 }
             }
         }
+        if !s.sensors.always_fresh() {
+            if let Some(name) = FRESH.iter().find(|n| self.controller.variable(n).is_none()) {
+                let [rate_p, rate_a] = [s.sensors.position_rate, s.sensors.attitude_rate];
+                why.push(format!(
+                    "sensors.position_rate = {rate_p}, sensors.attitude_rate = {rate_a}, {} outages: the controller FMU \
+                     has no Boolean input {name} (allowed without it: rates 0 and no outages)",
+                    s.sensors.outages.as_slice().len()
+                ));
+            }
+        }
         let plant = s.plant_params();
         for p in schema::MODEL.iter() {
             if self.controller.variable(p.key).is_none() {
@@ -215,20 +230,35 @@ impl FmuPair {
                 inputs[6 * (j + 1) + i] = vr(&self.controller, &format!("{prefix}{a}"));
             }
         }
+        // Without rates or outages both groups are fresh at every sample: the inputs keep their
+        // start (true) and are never set, as for a controller FMU that lacks them.
+        let fresh = match s.sensors.always_fresh() {
+            true => None,
+            false => {
+                let vr = |name| self.controller.variable(name).map(|v| v.vr);
+                match (vr(FRESH[0]), vr(FRESH[1])) {
+                    (Some(p), Some(a)) => Some([p, a]),
+                    _ => return Err(format!("{}: no input {} or {}", self.controller.origin, FRESH[0], FRESH[1])),
+                }
+            }
+        };
         Ok(FmuLoop {
             ctrl,
             plant,
             x1,
             inputs,
+            fresh,
             u_out,
             u_in,
             reference: s.reference,
-            noise: NoiseSource::new(s.noise),
+            noise: NoiseSource::new(s.measurement_noise()),
+            sensors: s.sensors,
+            held_y: Vector6::zeros(),
             dt: s.dt,
             t: 0.0,
             k: 0,
             steps: s.steps(),
-            metrics: MetricsAccumulator::new(s.dt),
+            metrics: Simulation::accumulator(s),
         })
     }
 }
@@ -248,10 +278,15 @@ pub struct FmuLoop<'a> {
     x1: [u32; 6],
     /// y.*, ref.*, ref.d*, ref.dd* of the controller.
     inputs: [u32; 24],
+    /// position_fresh, attitude_fresh of the controller, when the sensors are not always fresh.
+    fresh: Option<[u32; 2]>,
     u_out: [u32; 6],
     u_in: [u32; 6],
     reference: Helix,
     noise: NoiseSource,
+    sensors: Sensors,
+    /// The last measurement of each group, held while it is stale (as core's Simulation).
+    held_y: Vector6,
     dt: f64,
     t: f64,
     k: u64,
@@ -272,7 +307,7 @@ impl FmuLoop<'_> {
         self.plant.get_real(&self.x1, &mut x1)?;
         let mut noise = self.noise;
         let n = noise.draw();
-        let y = Vector6::from_row_slice(&x1) + n;
+        let (y, fresh) = self.sensors.sample(self.k, t, dt, &(Vector6::from_row_slice(&x1) + n), &self.held_y);
         let r = self.reference.at(t);
         let mut inputs = [0.0; 24];
         for i in 0..6 {
@@ -282,6 +317,9 @@ impl FmuLoop<'_> {
             inputs[18 + i] = r.acc[i];
         }
         self.ctrl.set_real(&self.inputs, &inputs)?;
+        if let Some(vr) = &self.fresh {
+            self.ctrl.set_boolean(vr, &[fresh.position, fresh.attitude])?;
+        }
         let mut u = [0.0; 6];
         self.ctrl.get_real(&self.u_out, &mut u)?;
         self.plant.set_real(&self.u_in, &u)?;
@@ -291,6 +329,7 @@ impl FmuLoop<'_> {
         let e1 = self.tracking_error(&x1);
         self.metrics.record_over(t, dt, &e1, &Vector6::from_row_slice(&u));
         self.noise = noise;
+        self.held_y = y;
         self.t = t + dt;
         self.k += 1;
         Ok(e1)

@@ -416,6 +416,25 @@ impl<'a> Instance<'a> {
         self.check("fmi2SetReal", s)
     }
 
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vr: &[ValueReference], values: &[bool]) -> Result<(), String> {
+        let mut ints: [c_int; 8] = [0; 8];
+        if vr.len() != values.len() || vr.len() > ints.len() {
+            return Err(format!(
+                "{}: fmi2SetBoolean of {} values for {} references",
+                self.name,
+                values.len(),
+                vr.len()
+            ));
+        }
+        for (i, v) in values.iter().enumerate() {
+            ints[i] = c_int::from(*v);
+        }
+        // SAFETY: vr holds vr.len() elements and ints at least as many.
+        let s = unsafe { (self.fmu.api.set_boolean)(self.c, vr.as_ptr(), vr.len(), ints.as_ptr()) };
+        self.check("fmi2SetBoolean", s)
+    }
+
     /// fmi2GetReal.
     pub fn get_real(&mut self, vr: &[ValueReference], values: &mut [f64]) -> Result<(), String> {
         debug_assert_eq!(vr.len(), values.len());
