@@ -213,6 +213,30 @@ mod tests {
     }
 
     #[test]
+    fn declared_noise_gains_are_finite_for_every_allowed_value() {
+        // Every finite sigma >= 0 and q > 0 the table allows, at sample times from 1 ns to an
+        // outage of 1000 s: finite gains (the Kalman gains, or the triple pole where the
+        // Riccati solution overflows), so a correction never makes the state non-finite.
+        for sigma in [1e-300, 1e-12, 0.02, 2.5, 1e12, 1e300] {
+            for q in [1e-300, 1e-12, 0.04, 1e12, 1e300] {
+                let c = crate::controller::ControllerConfig {
+                    measurement_noise: [sigma; 6],
+                    disturbance_rate: [q; 6],
+                    ..Default::default()
+                };
+                let o = DiscreteObserver::of(&c).unwrap();
+                for t in [1e-9, 1e-3, 0.01, 1.0, 1e3] {
+                    let g = o.gains(t);
+                    assert!(
+                        crate::all_finite(&g.l1) && crate::all_finite(&g.l2) && crate::all_finite(&g.l3),
+                        "sigma {sigma} q {q} T {t}: {g:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn omega_o_must_be_positive() {
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             let mut w = [20.0; 6];
