@@ -3,7 +3,9 @@
 // (continuous, the paper's ESO sampled at 1 kHz and 100 Hz, the discrete observer at 100 Hz);
 // every parameter of core's tables is listed, set and read by key; bad input is a thrown Error
 // with core's message naming the key, never an abort; a diverged
-// run ends with core's reason, as in the CLI; the size budget holds.
+// run ends with core's reason, as in the CLI; real sensors (issue 17: [sensors], declared noise,
+// a 10 Hz GNSS) run as the CLI runs them, the observer's report is the CLI's, and the Controller
+// stepped with a freshness mask reproduces the multi-rate simulation; the size budget holds.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -13,11 +15,13 @@ import zlib from 'node:zlib';
 const root = process.env.STRATO_ROOT ?? path.resolve(import.meta.dirname, '../..');
 const out = process.env.STRATO_WASM_TEST_OUT ?? path.join(root, 'target/wasm-test');
 const pkg = path.join(root, 'wasm/pkg');
-const { initSync, Simulation, columns, parameters } = await import(path.join(pkg, 'strato_wasm.js'));
+const { initSync, Simulation, Controller, columns, parameters } = await import(path.join(pkg, 'strato_wasm.js'));
 const wasmBytes = fs.readFileSync(path.join(pkg, 'strato_wasm_bg.wasm'));
 initSync({ module: wasmBytes });
 
 const cli = (law, m) => JSON.parse(fs.readFileSync(path.join(out, `cli-${law}-${m}.json`), 'utf8'));
+/** The CLI's "observer" field of the same run (null when it reports none). */
+const cliObserver = (law, m) => JSON.parse(fs.readFileSync(path.join(out, `cli-${law}-${m}.observer.json`), 'utf8'));
 const cliText = (name) => fs.readFileSync(path.join(out, `cli-${name}`), 'utf8');
 const runToEnd = (sim) => {
   let steps = 0;
@@ -27,10 +31,12 @@ const runToEnd = (sim) => {
 const positionError = (m) => Math.hypot(m.final_error[0], m.final_error[1], m.final_error[2]);
 const COLS = columns();
 
-test('the optimized .wasm stays under 150 KB gzipped', () => {
+// 148 KB before issue 17; with its core (sensors, the Kalman gains) and these bindings
+// (Controller, observerReport and the poles it links) 163 KB (wasm/README.md).
+test('the optimized .wasm stays under 165 KB gzipped', () => {
   const gz = zlib.gzipSync(wasmBytes, { level: 9 }).length;
-  console.log(`strato_wasm_bg.wasm: ${wasmBytes.length} bytes, ${gz} bytes gzipped (budget 150000)`);
-  assert.ok(gz < 150_000, `${gz} bytes gzipped`);
+  console.log(`strato_wasm_bg.wasm: ${wasmBytes.length} bytes, ${gz} bytes gzipped (budget 165000)`);
+  assert.ok(gz < 165_000, `${gz} bytes gzipped`);
 });
 
 test('package.json points at the built module and its TypeScript types', () => {
@@ -50,6 +56,13 @@ test('package.json points at the built module and its TypeScript types', () => {
     'parameter(key: string): number | number[]',
     'export function parameters(): Parameter[]',
     'export interface Parameter',
+    'rms_pos: number; rms_att: number;',
+    'export interface ObserverReport',
+    'observerReport(sampleTime?: number | null): ObserverReport | undefined;',
+    'readonly measurementStd: number[];',
+    'export class Controller',
+    'step(t: number, y: Float64Array | number[], h?: number | null): Float64Array;',
+    'stepFresh(t: number, y: Float64Array | number[], fresh: number, h?: number | null): Float64Array;',
   ])
     assert.ok(dts.includes(s), `types lack ${s}`);
 });
@@ -496,4 +509,213 @@ test("an unknown key is refused naming it; bad values are refused in core's word
   refused(() => sim.setParameter('h', 5), 'invalid controller.h = 5: allowed h > l');
   sim.advance(1e9);
   assert.ok(sim.finished, 'still runs after every refusal');
+});
+
+// Issue 17: real sensors. The datasheet std of core's sensor classes (docs/scenario.md, "Sensors").
+const AHRS = [0.0035, 0.0035, 0.017];
+const declared = (position) => [position, position, position, ...AHRS];
+const SENSOR_RUNS = [
+  // [CLI reference, scenario keys over the 100 Hz paper scenario]
+  ['sbas', { sensors: { position: 'sbas', attitude: 'ahrs' } }],
+  [
+    'sbas-declared',
+    { sensors: { position: 'sbas', attitude: 'ahrs' }, controller: { measurement_noise: declared(0.4) } },
+  ],
+  [
+    'sbas-declared-10hz',
+    {
+      sensors: { position: 'sbas', attitude: 'ahrs', position_rate: 10 },
+      controller: { measurement_noise: declared(0.4) },
+    },
+  ],
+];
+
+for (const law of ['bnftsmc', 'bsmc']) {
+  for (const [ref, keys] of SENSOR_RUNS) {
+    test(`200 s at 100 Hz with sensors (${ref}), ${law}: metrics and observer report equal strato simulate bit for bit`, () => {
+      const sim = new Simulation({
+        measurement: 'sampled',
+        dt: 0.01,
+        ...keys,
+        controller: { law, ...keys.controller },
+      });
+      assert.deepEqual(sim.measurementStd, declared(0.4), "core's SBAS and AHRS figures");
+      assert.equal(runToEnd(sim), 20000);
+      const m = sim.metrics();
+      assert.deepEqual(m, cli(law, ref));
+      assert.deepEqual(sim.observerReport(), cliObserver(law, ref), 'the observer field of --json');
+      sim.free();
+    });
+  }
+
+  test(`SBAS at 100 Hz, ${law}: declaring the noise lowers the RMS error (as measured by the CLI)`, () => {
+    const [off, on] = [cli(law, 'sbas'), cli(law, 'sbas-declared')];
+    assert.ok(on.rms_pos < off.rms_pos, `${law}: RMS |zeta_e| ${on.rms_pos} m declared, ${off.rms_pos} m not`);
+    // Measured: 0.083 m (BNFTSMC) and 0.16 m (BSMC) declared; BNFTSMC at the default is lost (85 m).
+    assert.ok(on.rms_pos < 0.2 && on.rms_att < 5e-3, `${law}: ${on.rms_pos} m, ${on.rms_att} rad`);
+    if (law === 'bnftsmc') assert.ok(off.rms_pos > 10, `BNFTSMC at omega_o = 20: ${off.rms_pos} m`);
+  });
+}
+
+test("observerReport: the Kalman gains where noise is declared, omega_o's poles elsewhere, none for the paper's ESO", () => {
+  const sim = new Simulation({
+    measurement: 'sampled',
+    dt: 0.01,
+    controller: { measurement_noise: [0.4, 0.4, 0.4, 0, 0, 0] },
+  });
+  const r = sim.observerReport();
+  assert.equal(r.sample_time, 0.01);
+  assert.deepEqual(
+    r.channels.map((c) => [c.axis, c.declared_noise]),
+    [
+      ['x', true],
+      ['y', true],
+      ['z', true],
+      ['phi', false],
+      ['theta', false],
+      ['psi', false],
+    ],
+  );
+  // Undeclared: the triple pole exp(-omega_o T) (rate 20 rad/s up to the cubic formula's eps^(1/3)).
+  for (const x of r.channels[3].rates) assert.ok(Math.abs(x - 20) < 0.02, `${x}`);
+  // Declared 0.4 m at q = 0.04: far slower poles (about 0.5-1 rad/s, docs/control.md).
+  for (const x of r.channels[0].rates) assert.ok(x > 0.1 && x < 2, `${x}`);
+  // At another sample time (a 10 Hz GNSS corrects after 0.1 s): core's report at that time.
+  assert.equal(sim.observerReport(0.1).sample_time, 0.1);
+  assert.notDeepEqual(sim.observerReport(0.1).channels[0], r.channels[0]);
+  assert.throws(
+    () => sim.observerReport(0),
+    (e) => e.message === 'invalid sample time 0: allowed > 0 s and finite',
+  );
+  sim.setObserver('eso');
+  assert.equal(sim.observerReport(), undefined, "the paper's ESO does not use these gains");
+  assert.equal(new Simulation().observerReport(), undefined, "continuous measurement: the paper's ESO");
+  assert.equal(cliObserver('bnftsmc', 'continuous'), null, 'the CLI reports none either');
+  assert.deepEqual(new Simulation().measurementStd, [0, 0, 0, 0, 0, 0], 'no sensors: exact y');
+});
+
+test("bad sensor keys are refused with core's words, as the CLI refuses them", () => {
+  const refusal = (keys) => {
+    try {
+      new Simulation({ measurement: 'sampled', dt: 0.01, ...keys });
+    } catch (e) {
+      return e.message;
+    }
+    assert.fail(`accepted ${JSON.stringify(keys)}`);
+  };
+  // Core's validation: the same message the CLI prints after its file name, and exit code 2.
+  const cliErr = cliText('sensors-bad-rate.stderr').trim();
+  const rate = refusal({ sensors: { position: 'sbas', attitude: 'ahrs', position_rate: 30 } });
+  assert.match(rate, /^invalid sensors\.position_rate = 30: allowed 0 \(every sample\) or a rate > 0 Hz/);
+  assert.ok(cliErr.endsWith(`: ${rate}`), `CLI: ${cliErr}\nwasm: ${rate}`);
+  assert.equal(cliText('sensors-bad-rate.rc').trim(), '2');
+  // Core's serde: its message, at the key.
+  assert.match(
+    refusal({ sensors: { positon: 'gps' } }),
+    /^invalid sensors\.positon = "gps": unknown field `positon`, expected one of `position`, `attitude`/,
+  );
+  assert.equal(
+    refusal({ sensors: { position: 'glonass' } }),
+    'invalid sensors.position = "glonass": unknown variant `glonass`, expected one of `rtk`, `sbas`, `gps`',
+  );
+  assert.match(
+    refusal({ sensors: { attitude_std: [0, -1, 0] } }),
+    /^invalid sensors\.attitude_std\[2\] = -1: allowed >= 0/,
+  );
+  assert.match(
+    refusal({ sensors: { outages: [[130, 120]] } }),
+    /^invalid sensors\.outages\[1\] = 120: allowed t1 >= t0/,
+  );
+  assert.equal(
+    refusal({ controller: { measurement_noise: [0, 0, 0, 0, 0, -0.1] } }),
+    'invalid controller.measurement_noise[6] = -0.1: allowed >= 0 and finite',
+  );
+  assert.match(
+    refusal({ controller: { disturbance_rate: 0 } }),
+    /^invalid controller\.disturbance_rate\[1\] = 0: allowed/,
+  );
+  // [sensors] and [noise] both giving noise: core's rule (one place for the noise).
+  assert.match(
+    refusal({ sensors: { position: 'rtk' }, noise: { std: [0.1, 0, 0, 0, 0, 0] } }),
+    /^invalid noise\.std\[1\] = 0\.1: allowed 0 when \[sensors\]/,
+  );
+});
+
+test('Controller: a JS loop stepping with the freshness mask reproduces the 10 Hz GNSS simulation bit for bit', () => {
+  // Noiseless sensors, so that y is the sampled truth the batch records; the loop holds the
+  // last fix between position measurements and says which groups are new, as core's simulation does.
+  const scenario = { measurement: 'sampled', dt: 0.01, duration: 30, sensors: { position_rate: 10 } };
+  const sim = new Simulation(scenario);
+  const batch = sim.run(1e9);
+  const c = new Controller(sim.scenario());
+  assert.equal(c.sampleTime, 0.01);
+  assert.equal(c.dHat, undefined, 'no step yet');
+  const col = (name) => COLS.indexOf(name);
+  const yCols = ['x', 'y', 'z', 'phi', 'theta', 'psi'].map(col);
+  const uCols = ['u_Fx', 'u_Fy', 'u_Fz', 'u_Mx', 'u_My', 'u_Mz'].map(col);
+  const held = new Float64Array(6);
+  const rows = batch.length / 79;
+  assert.equal(rows, 3000);
+  for (let k = 0; k < rows; k++) {
+    const row = batch.subarray(k * 79, (k + 1) * 79);
+    const fix = k % 10 === 0;
+    for (let i = 0; i < 6; i++) if (fix || i >= 3) held[i] = row[yCols[i]];
+    const u = c.stepFresh(row[col('t')], held, fix ? 3 : 2);
+    assert.deepEqual(
+      [...u],
+      uCols.map((j) => row[j]),
+      `u at step ${k}`,
+    );
+    assert.deepEqual(
+      [...c.dHat],
+      ['Dhat_x', 'Dhat_y', 'Dhat_z', 'Dhat_phi', 'Dhat_theta', 'Dhat_psi'].map((n) => row[col(n)]),
+    );
+  }
+  c.free();
+  sim.free();
+});
+
+test('Controller: step is stepFresh with both groups; bad masks, y and intervals are refused and change nothing', () => {
+  const scenario = { dt: 0.01, sensors: { position: 'sbas' }, controller: { measurement_noise: declared(0.4) } };
+  const a = new Controller(scenario);
+  const b = new Controller(JSON.stringify(scenario));
+  const y0 = [-40, 460, -19960, 0, 0, 0];
+  const y1 = [-39.9, 460.05, -19960.1, 0.001, 0, 0.002];
+  assert.deepEqual([...a.step(0, y0)], [...b.stepFresh(0, y0, 3)]);
+  const fresh = [...a.step(0.01, y1)];
+  assert.deepEqual(fresh, [...b.stepFresh(0.01, y1, 3)]);
+  // A stale position is predicted, not corrected (its y not used): another command.
+  const c = new Controller(scenario);
+  c.step(0, y0);
+  assert.notDeepEqual([...c.stepFresh(0.01, y1, 2)], fresh);
+  const before = [...a.dHat];
+  const throwsWith = (fn, want) => assert.throws(fn, (e) => e instanceof Error && e.message.startsWith(want), want);
+  for (const bad of [4, -1, 1.5, NaN])
+    throwsWith(
+      () => a.stepFresh(0.02, y1, bad),
+      `invalid fresh = ${bad}: allowed 0, 1 (position), 2 (attitude) or 3 (both)`,
+    );
+  throwsWith(
+    () => a.step(0.02, [1, 2, 3]),
+    'invalid y: expected 6 numbers (x, y, z [m], phi, theta, psi [rad]), got 3',
+  );
+  throwsWith(() => a.step(0.02, [NaN, 0, 0, 0, 0, 0]), 'non-finite');
+  throwsWith(() => a.step(0.02, y1, 0), 'invalid');
+  assert.deepEqual([...a.dHat], before, 'refused steps change nothing');
+  // The same next step on both: the refusals left a where b is.
+  assert.deepEqual([...a.step(0.02, y1)], [...b.step(0.02, y1)]);
+  // Its report: core's, with the noise declared on every channel the scenario declares.
+  const r = a.observerReport();
+  assert.deepEqual(
+    r.channels.map((ch) => ch.declared_noise),
+    [true, true, true, true, true, true],
+  );
+  assert.deepEqual(r, new Simulation({ measurement: 'sampled', ...scenario }).observerReport());
+  a.reset();
+  assert.equal(a.dHat, undefined, 'reset: as built');
+  assert.throws(
+    () => new Controller({ controller: { measurement_noise: -1 } }),
+    (e) => e.message.startsWith('invalid controller.measurement_noise[1] = -1: allowed >= 0'),
+  );
+  for (const x of [a, b, c]) x.free();
 });

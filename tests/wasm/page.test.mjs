@@ -7,7 +7,9 @@
 // lost; a diverged run (5 Hz) ends with core's reason on the page and no NaN in the plots; the
 // controls change the metrics, the plots and the 3-D view get data, bad input is shown as core's
 // message, the parameter controls are labelled, explained and filled from core's parameter table;
-// from 360 to 2560 px wide nothing overlaps and nothing scrolls sideways; screenshots are saved.
+// from 360 to 2560 px wide nothing overlaps and nothing scrolls sideways; with GPS + AHRS noise
+// (issue 17) the page shows the airship lost with the default gains and held once the noise is
+// declared, with the CLI's numbers; screenshots are saved.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -22,6 +24,7 @@ const wasm = await import(path.join(pkg, 'strato_wasm.js'));
 wasm.initSync({ module: fs.readFileSync(path.join(pkg, 'strato_wasm_bg.wasm')) });
 const PARAMS = Object.fromEntries(wasm.parameters().map((p) => [p.key, p]));
 const cli = (law, m) => JSON.parse(fs.readFileSync(path.join(out, `cli-${law}-${m}.json`), 'utf8'));
+const cliObserver = (law, m) => JSON.parse(fs.readFileSync(path.join(out, `cli-${law}-${m}.observer.json`), 'utf8'));
 const LAWS = ['bnftsmc', 'bsmc'];
 const SHOWN = ['iae_pos', 'iae_att', 'itae_pos', 'itae_att', 'ise_force', 'ise_torque', 'settle_1m', 'settle_0p1m'];
 const VIEWPORT = { width: 1300, height: 1000 };
@@ -120,7 +123,7 @@ test("the parameter controls take their labels, units, tooltips, options and val
   );
   assert.deepEqual(
     controls.map((c) => c.key),
-    ['observer', 'omega_o', 'k1', 'k2', 'l', 'h'],
+    ['observer', 'omega_o', 'error_source', 'k1', 'k2', 'l', 'h'],
   );
   const defaults = new wasm.Simulation();
   for (const c of controls) {
@@ -462,6 +465,93 @@ test("switching to the paper's ESO at 100 Hz: the page shows the airship lost, a
   await page.screenshot({ path: path.join(out, 'demo-eso-100hz.png'), fullPage: true });
   await page.selectOption('#observer', 'discrete');
   assert.equal((await page.textContent('#observer-note')).trim(), '');
+});
+
+/** The RMS errors the page shows for a law (core's, over the second half), parsed. */
+const shownRms = async (law) =>
+  Object.fromEntries(
+    await Promise.all(['rms_pos', 'rms_att'].map(async (k) => [k, Number(await page.textContent(`#m-${law}-${k}`))])),
+  );
+/** The range of a group's pole rates as the sensor note prints it, from the CLI's report. */
+const rateRange = (report, channels) => {
+  const r = channels.flatMap((i) => report.channels[i].rates);
+  const [lo, hi] = [Math.min(...r), Math.max(...r)].map((x) => x.toPrecision(2));
+  return lo === hi ? `${lo} rad/s` : `${lo}–${hi} rad/s`;
+};
+
+test('GPS + AHRS at 100 Hz: the airship is lost with the default gains and held once the noise is declared', async () => {
+  // The controls as the tests before left them: 200 s, sampled at 100 Hz, the discrete observer.
+  assert.equal(await page.inputValue('#sensor'), 'none');
+  assert.equal(await page.isDisabled('#declared-noise'), true, 'no sensor: no noise to declare');
+  assert.equal((await page.textContent('#sensor-note')).trim(), '');
+  const p = PARAMS.measurement_noise;
+  assert.equal(
+    await page.getAttribute('label:has(#declared-noise)', 'title'),
+    `${p.description}; allowed ${p.allowed}`,
+  );
+  assert.match(await page.textContent('label:has(#declared-noise)'), /measurement_noise/);
+  await page.selectOption('#sensor', 'gps');
+  assert.equal(await page.isDisabled('#declared-noise'), false);
+  assert.equal(await page.isChecked('#declared-noise'), false, 'off by default: the paper gains');
+  const note = await page.textContent('#sensor-note');
+  assert.ok(
+    note.includes("y noise std (core's sensor classes): x, y, z 2.5 m; φ, θ, ψ 0.0035, 0.0035, 0.017 rad."),
+    note,
+  );
+  assert.ok(note.includes("Not declared: the observer's poles stay at ω_o (20 rad/s)."), note);
+  const rms = {};
+  const off = await page.evaluate(() => window.strato.runToEnd());
+  for (const law of LAWS) {
+    const scenario = await page.evaluate((l) => window.strato.scenario(l), law);
+    assert.deepEqual([scenario.sensors.position, scenario.sensors.attitude], ['gps', 'ahrs']);
+    assert.deepEqual(scenario.controller.measurement_noise, [0, 0, 0, 0, 0, 0]);
+    assert.deepEqual(off[law], cli(law, 'gps'), `${law}: bit for bit`);
+    rms[`${law} default`] = await shownRms(law);
+    assert.equal(rms[`${law} default`].rms_pos, Number(cli(law, 'gps').rms_pos.toPrecision(10)));
+    // Measured: RMS |zeta_e| 346 m (BNFTSMC) and 11 m (BSMC) over the second half.
+    assert.ok(off[law].rms_pos > 5, `${law}: RMS ${off[law].rms_pos} m`);
+    assert.equal(await verdict(law), 'lost', law);
+  }
+
+  await page.check('#declared-noise');
+  const declaredNote = await page.textContent('#sensor-note');
+  const report = cliObserver('bsmc', 'gps-declared');
+  const poles = `poles at ${rateRange(report, [0, 1, 2])} (position) and ${rateRange(report, [3, 4, 5])} (attitude)`;
+  assert.ok(
+    declaredNote.includes(`Declared: the observer's gains are core's steady-state Kalman gains, ${poles}.`),
+    declaredNote,
+  );
+  const on = await page.evaluate(() => window.strato.runToEnd());
+  for (const law of LAWS) {
+    const scenario = await page.evaluate((l) => window.strato.scenario(l), law);
+    assert.deepEqual(scenario.controller.measurement_noise, [2.5, 2.5, 2.5, 0.0035, 0.0035, 0.017], "core's figures");
+    assert.deepEqual(on[law], cli(law, 'gps-declared'), `${law}: bit for bit`);
+    rms[`${law} declared`] = await shownRms(law);
+  }
+  // BSMC is held: measured 0.51 m RMS, within 1 m since 171 s. BNFTSMC forms its error e1 from
+  // the noisy y and its law amplifies that noise (docs/control.md): 11 m RMS, still lost.
+  assert.ok(on.bsmc.rms_pos < 1 && on.bsmc.rms_att < 5e-3, `BSMC: ${on.bsmc.rms_pos} m, ${on.bsmc.rms_att} rad`);
+  assert.equal(await verdict('bsmc'), 'tracking');
+  assert.ok(on.bnftsmc.rms_pos > 5, `BNFTSMC: ${on.bnftsmc.rms_pos} m`);
+  assert.equal(await verdict('bnftsmc'), 'lost');
+  await page.screenshot({ path: path.join(out, 'demo-gps-declared.png'), fullPage: true });
+
+  // The error from the observer's estimate (core's controller.error_source) holds BNFTSMC too.
+  await page.selectOption('#error-source', 'estimate');
+  const estimate = await page.evaluate(() => window.strato.runToEnd());
+  for (const law of LAWS) {
+    assert.deepEqual(estimate[law], cli(law, 'gps-declared-estimate'), `${law}: bit for bit`);
+    rms[`${law} declared, estimate`] = await shownRms(law);
+    // Measured: 0.42 m (BNFTSMC) and 0.49 m (BSMC) RMS.
+    assert.ok(estimate[law].rms_pos < 1, `${law}: RMS ${estimate[law].rms_pos} m`);
+    assert.equal(await verdict(law), 'tracking', law);
+  }
+  console.log('GPS + AHRS, 100 Hz, RMS over t >= 100 s as the page shows it:', JSON.stringify(rms));
+  await page.selectOption('#error-source', 'measurement');
+  await page.uncheck('#declared-noise');
+  await page.selectOption('#sensor', 'none');
+  assert.equal((await page.textContent('#sensor-note')).trim(), '');
+  assert.equal(await page.isDisabled('#declared-noise'), true);
 });
 
 test("BNFTSMC at 5 Hz diverges: the page stops it with core's reason, BSMC goes on, no NaN is plotted", async () => {

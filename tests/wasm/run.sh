@@ -5,7 +5,8 @@
 #  - builds the package and the page (wasm/build.sh) and the CLI (release),
 #  - writes the CLI's metrics for both laws as the reference: 60 s continuous and sampled (the
 #    paper's ESO at 1 kHz and 200 Hz), and the 200 s paper scenario sampled at 100 Hz (discrete
-#    observer and the paper's ESO) and 1 kHz (the paper's ESO),
+#    observer and the paper's ESO) and 1 kHz (the paper's ESO), and with real sensors (SBAS and
+#    GPS with the AHRS at 100 Hz, default and declared noise, a 10 Hz GNSS),
 #  - runs the node test of the package and the Playwright test of the page (node:test).
 # Outputs (reference JSON, screenshots) go to target/wasm-test/.
 set -euo pipefail
@@ -40,15 +41,15 @@ printf '[controller]\nobserver = "discrete"\n' >"$out/discrete.toml"
 ref() { # ref NAME ARGS...: the CLI's metrics as JSON; stderr (the CLI's sampling advice) apart
   local name="$1"
   shift
-  # The JSON without what the CLI adds to core's Metrics (the two norms, derived from
-  # final_error, and the discrete observer's report): the rest the package's metrics() must
+  # The package returns the discrete observer's report apart (observerReport()): the CLI's
+  # "observer" field goes to its own file (absent: null); the rest the package's metrics() must
   # equal key for key.
   "$strato" simulate "$@" --json 2>"$out/cli-$name.stderr" | python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-for k in ("final_position_error", "final_attitude_error", "observer"):
-    d.pop(k, None)
-print(json.dumps(d))' >"$out/cli-$name.json"
+with open(sys.argv[1], "w") as f:
+    json.dump(d.pop("observer", None), f)
+print(json.dumps(d))' "$out/cli-$name.observer.json" >"$out/cli-$name.json"
 }
 for law in bnftsmc bsmc; do
   # 60 s, the paper's continuous analysis, and sampled at 1 kHz with the paper's ESO.
@@ -65,6 +66,34 @@ done
 # The plant stepped at the sample time (plant_max_step = 10 ms) at 100 Hz.
 printf 'plant_max_step = 0.01\n[controller]\nobserver = "discrete"\n' >"$out/discrete-plant10ms.toml"
 ref bnftsmc-discrete-100hz-plant10ms-200s "$out/discrete-plant10ms.toml" --measurement sampled --dt 0.01
+# Issue 17, real sensors at 100 Hz (SBAS + AHRS, GPS + AHRS): the default gains, the noise declared
+# at the classes' std (the figures of core's sensor classes, written here as docs/scenario.md
+# gives them, so that a page declaring anything else fails), a 10 Hz GNSS, and with GPS the error
+# formed from the estimate (controller.error_source).
+sensor_toml() { # sensor_toml NAME POSITION [LINES...]: a 100 Hz scenario with that sensor class
+  local name="$1" position="$2"
+  shift 2
+  { printf 'measurement = "sampled"\ndt = 0.01\n[sensors]\nposition = "%s"\nattitude = "ahrs"\n' "$position"
+    for line in "$@"; do printf '%s\n' "$line"; done; } >"$out/$name.toml"
+}
+sensor_toml sbas sbas
+sensor_toml sbas-declared sbas '[controller]' 'measurement_noise = [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017]'
+sensor_toml sbas-declared-10hz sbas 'position_rate = 10' '[controller]' \
+  'measurement_noise = [0.4, 0.4, 0.4, 0.0035, 0.0035, 0.017]'
+sensor_toml gps gps
+sensor_toml gps-declared gps '[controller]' 'measurement_noise = [2.5, 2.5, 2.5, 0.0035, 0.0035, 0.017]'
+sensor_toml gps-declared-estimate gps '[controller]' \
+  'measurement_noise = [2.5, 2.5, 2.5, 0.0035, 0.0035, 0.017]' 'error_source = "estimate"'
+for law in bnftsmc bsmc; do
+  for name in sbas sbas-declared sbas-declared-10hz gps gps-declared gps-declared-estimate; do
+    ref "$law-$name" "$out/$name.toml" --law "$law"
+  done
+done
+# A sensor rate that does not divide the sample rate: the CLI's refusal, compared with the wasm's.
+sensor_toml sensors-bad-rate sbas 'position_rate = 30'
+rc=0
+"$strato" simulate "$out/sensors-bad-rate.toml" --json >/dev/null 2>"$out/cli-sensors-bad-rate.stderr" || rc=$?
+echo "$rc" >"$out/cli-sensors-bad-rate.rc"
 # BNFTSMC sampled at 5 Hz diverges: the CLI must exit 2 with core's reason (compared with the wasm's).
 rc=0
 "$strato" simulate --measurement sampled --dt 0.2 --json >"$out/cli-bnftsmc-5hz.json" 2>"$out/cli-bnftsmc-5hz.stderr" || rc=$?

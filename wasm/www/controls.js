@@ -1,9 +1,30 @@
 // The page's controls: what they say (the run's settings as scenario keys) and what the page shows
 // in them (status, core's messages, the play button). The parameter controls ([data-parameter] in
 // index.html) take their labels, units, tooltips (meaning and allowed range), code options and
-// initial values from core's parameter table (`parameters()`) and core's defaults.
+// initial values from core's parameter table (`parameters()`) and core's defaults; so does the
+// declared-noise switch, which sets core's `controller.measurement_noise`.
 
-const CHANGES_RESTART = ['duration', 'preset', 'dist-scale', 'limit-scale', 'measurement', 'rate'];
+const CHANGES_RESTART = [
+  'duration',
+  'preset',
+  'dist-scale',
+  'limit-scale',
+  'measurement',
+  'rate',
+  'sensor',
+  'declared-noise',
+];
+// Every sensor class of the selector carries the AHRS on attitude (core's `sensors.attitude`).
+const ATTITUDE_SENSOR = 'ahrs';
+
+/** A group's std as the note prints it: one number when the axes agree. */
+const stds = (v) => (v.every((x) => x === v[0]) ? `${v[0]}` : v.join(', '));
+/** The range of a group's equivalent pole rates [rad/s] (three channels, three poles each). */
+function rates(report, channels) {
+  const r = channels.flatMap((i) => report.channels[i].rates.map((x) => x ?? Infinity));
+  const [lo, hi] = [Math.min(...r), Math.max(...r)].map((x) => x.toPrecision(2));
+  return lo === hi ? `${lo} rad/s` : `${lo}–${hi} rad/s`;
+}
 
 /** b over a: nested plain objects merged key by key, anything else replaced. */
 export function deepMerge(a, b) {
@@ -46,7 +67,15 @@ export class Controls {
       distScale: this.num('dist-scale'),
       limitScale: this.num('limit-scale'),
       parameters: this.parameterValues(),
+      sensors: this.sensors(),
+      declareNoise: this.el('declared-noise').checked,
     };
+  }
+
+  /** The scenario's `sensors` table of the selected class (none: no sensor noise, exact y). */
+  sensors() {
+    const position = this.el('sensor').value;
+    return position === 'none' ? {} : { position, attitude: ATTITUDE_SENSOR };
   }
 
   /** The parameter controls' values as scenario keys by section: numbers as typed (one number
@@ -61,8 +90,13 @@ export class Controls {
   }
 
   /** Label (key and unit), tooltip (meaning and allowed range), options (codes) and initial
-   *  value (`defaults.parameter(key)`, core's default) of each parameter control. */
+   *  value (`defaults.parameter(key)`, core's default) of each parameter control, and the
+   *  label and tooltip of the declared-noise switch (core's `measurement_noise`). */
   setupParameterControls(defaults) {
+    const noise = this.parameters.get('measurement_noise');
+    const declared = this.el('declared-noise');
+    declared.after(` declare it: ${noise.key} = the sensors' std`);
+    declared.closest('label').title = `${noise.description}; allowed ${noise.allowed}`;
     for (const el of this.parameterControls) {
       const p = this.parameters.get(el.dataset.parameter);
       const units = [...new Set(p.units)].filter((u) => u !== '1');
@@ -95,6 +129,8 @@ export class Controls {
     this.el('rate').disabled = !sampled;
     this.el('observer').disabled = !sampled;
     this.el('omega-o').disabled = !sampled || this.el('observer').value !== 'discrete';
+    // Without a sensor there is no noise to declare.
+    this.el('declared-noise').disabled = this.el('sensor').value === 'none';
   }
 
   /** handlers: { playPause(), reset(), showLaw(), change() } (change: a setting that restarts). */
@@ -104,6 +140,7 @@ export class Controls {
     this.el('law').addEventListener('change', handlers.showLaw);
     this.el('measurement').addEventListener('change', () => this.syncEnabled());
     this.el('observer').addEventListener('change', () => this.syncEnabled());
+    this.el('sensor').addEventListener('change', () => this.syncEnabled());
     for (const el of [...CHANGES_RESTART.map((id) => this.el(id)), ...this.parameterControls]) {
       el.addEventListener('change', handlers.change);
     }
@@ -128,6 +165,26 @@ export class Controls {
   /** Core's advice on the sample time for this observer, in core's words: shown, not hidden. */
   showAdvice(text) {
     this.el('observer-note').textContent = text;
+  }
+
+  /** What the sensors put on y (core's figures for the class) and what the observer makes of
+   *  it: with the noise declared, the poles of core's Kalman gains (`observerReport()`,
+   *  undefined when the run corrects with the paper's ESO); otherwise omega_o's. */
+  showSensors(std, report, declared) {
+    const note = this.el('sensor-note');
+    if (std.every((x) => x === 0)) {
+      note.textContent = '';
+      return;
+    }
+    const noise = `y noise std (core's sensor classes): x, y, z ${stds(std.slice(0, 3))} m; φ, θ, ψ ${stds(std.slice(3))} rad.`;
+    let observer;
+    if (!report) observer = "This run corrects with the paper's ESO, whose gains do not use the declared noise.";
+    else if (declared)
+      observer =
+        `Declared: the observer's gains are core's steady-state Kalman gains, poles at ${rates(report, [0, 1, 2])}` +
+        ` (position) and ${rates(report, [3, 4, 5])} (attitude).`;
+    else observer = `Not declared: the observer's poles stay at ω_o (${rates(report, [0, 1, 2, 3, 4, 5])}).`;
+    note.textContent = `${noise} ${observer}`;
   }
 
   showPlaying(playing) {

@@ -123,9 +123,10 @@ export class Demo {
   /** Restarts both laws from the controls; on a refused value keeps the current run and throws
    *  core's message (also shown in the error box). */
   restart() {
+    const settings = this.controls.settings();
     let next;
     try {
-      next = this.#scenarios(this.controls.settings());
+      next = this.#scenarios(settings);
     } catch (e) {
       this.controls.showError(e.message);
       throw e;
@@ -133,6 +134,7 @@ export class Demo {
     this.controls.showError('');
     const first = next[this.laws[0]];
     this.controls.showAdvice(first.advice);
+    this.controls.showSensors(first.measurementStd, first.observerReport, settings.declareNoise);
     this.#gen += 1;
     this.#dt = first.scenario.dt;
     this.#totalSteps = first.totalSteps;
@@ -171,6 +173,7 @@ export class Demo {
       dt: s.dt,
       measurement: s.measurement,
       disturbance: { kind: 'paper', scale: s.distScale },
+      sensors: s.sensors,
     };
     return deepMerge(deepMerge(deepMerge(base, s.parameters), this.#overrides), { controller: { law } });
   }
@@ -183,12 +186,16 @@ export class Demo {
       try {
         if (s.preset !== 'strato80') sim.setPreset(s.preset);
         if (s.limitScale !== 1) sim.setLimitScale(s.limitScale);
+        // The declared noise is what the sensors draw, as core's sensor classes give it.
+        if (s.declareNoise) sim.patch({ controller: { measurement_noise: sim.measurementStd } });
         out[law] = {
           scenario: sim.scenario(),
           totalSteps: sim.totalSteps,
           metrics: sim.metrics(),
           reference: sim.referencePath(400),
           advice: sim.samplingAdvice ?? '',
+          measurementStd: sim.measurementStd,
+          observerReport: sim.observerReport(),
         };
       } finally {
         sim.free();

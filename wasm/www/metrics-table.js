@@ -1,6 +1,7 @@
 // The live metrics table: IAE/ITAE/ISE of both laws side by side like the paper's Table 2, plus
-// settling time and final error. Values are printed to 10 significant digits so that the page
-// shows the same numbers as `strato simulate --json` (the browser test compares them).
+// settling time, final error and the RMS errors over the second half. Values are printed to 10
+// significant digits so that the page shows the same numbers as `strato simulate --json` (the
+// browser test compares them).
 // The last row says in words what the numbers mean: tracking, approaching, not tracking, lost,
 // or stopped by core (a refused step, e.g. a diverged run).
 export const ROWS = [
@@ -13,6 +14,9 @@ export const ROWS = [
   ['settle_1m', 'settles within 1 m [s]'],
   ['settle_0p1m', 'settles within 0.1 m [s]'],
   ['final_pos', 'final |e_ζ| [m]'],
+  // With sensor noise the final error is one noisy sample: core's RMS over the second half says more.
+  ['rms_pos', 'RMS |e_ζ|, 2nd half [m]'],
+  ['rms_att', 'RMS |e_γ|, 2nd half [rad]'],
 ];
 
 // The paper scenario starts 69 m off the helix; the runs that track it (both laws: continuous,
@@ -29,8 +33,7 @@ const LOST_M = 10;
 export function verdict(m, run) {
   if (run.error) return { state: 'stopped', text: 'stopped by core (see the message above)' };
   if (!m) return { state: 'none', text: '—' };
-  const e = m.final_error;
-  const pos = Math.hypot(e[0], e[1], e[2]);
+  const pos = m.final_position_error;
   const now = `|e_ζ| = ${pos.toPrecision(3)} m`;
   if (run.worst > LOST_M)
     return {
@@ -84,8 +87,7 @@ export class MetricsTable {
       cell.textContent = v.text;
       cell.dataset.state = v.state;
       if (!m) continue;
-      const e = m.final_error;
-      const values = { ...m, final_pos: Math.hypot(e[0], e[1], e[2]) };
+      const values = { ...m, final_pos: m.final_position_error };
       for (const [key] of ROWS) this.cells[`${law}.${key}`].textContent = formatValue(values[key]);
     }
   }
