@@ -39,6 +39,9 @@ def test_cosimulation_at_1ms_reproduces_the_native_sampled_run(law, code, observ
     got = score(samples, h, loop.t, loop.final_error())
     loop.free()
     want = native_metrics(law, observer)
+    # The observer's gains and poles (discrete observer) describe the configuration, not the
+    # trace, so `score` has no such field; the FMU logs them instead (test_sensors.py).
+    assert observer == "eso" or "channels" in want.pop("observer")
     assert set(got) == set(want)
     for key in want:
         assert_close(got[key], want[key], key)
