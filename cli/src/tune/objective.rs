@@ -163,7 +163,8 @@ pub fn run_case(cfg: &CampaignConfig, scenario: &Scenario) -> CaseScore {
             let p2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
             let p = p2.sqrt();
             // A NaN error counts as beyond the limit.
-            if !(p <= limit) && diverged.is_none() {
+            let within = p <= limit;
+            if !within && diverged.is_none() {
                 diverged = Some((s.t, p));
             }
             if s.t >= after {

@@ -128,7 +128,7 @@ fn dims_of(name: &str, start: &ControllerConfig) -> Result<Vec<Dim>, String> {
                      [scenario.controller] (it is {start_v:?})"
                 ));
             }
-            if !log && !(lo <= 0.0 && hi >= 0.0) {
+            if !log && (lo > 0.0 || hi < 0.0) {
                 return Err(format!("--params `{name}`: start {} is outside [{}, {}]", start_v[0], lo, hi));
             }
             Ok(Dim { name, key: p.key, channels, start: start_v, log, lo, hi })
