@@ -42,11 +42,35 @@ fn json_has_the_documented_keys() {
     let out = strato(&["simulate", "--duration", "1", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let keys = "iae_pos iae_att itae_pos itae_att ise_force ise_torque final_error settle_1m settle_0p1m peak_u tv_u \
-                final_position_error final_attitude_error";
+                rms_pos rms_att final_position_error final_attitude_error";
     for k in keys.split(' ') {
         assert!(v.get(k).is_some(), "missing {k}");
     }
     assert_eq!(v["peak_u"].as_array().unwrap().len(), 6);
+    assert!(v.get("observer").is_none(), "continuous runs have no discrete observer to report");
+}
+
+#[test]
+fn json_reports_the_observer_gains_of_a_declared_noise() {
+    // SBAS noise declared on position at 100 Hz: Kalman gains there (their poles near the
+    // Butterworth radius (q^2 / (sigma^2 T))^(1/6) = 1 rad/s), the triple pole elsewhere.
+    let file = tmp(
+        "declared.toml",
+        "measurement = \"sampled\"\ndt = 0.01\n[controller]\nmeasurement_noise = [0.4, 0.4, 0.4, 0, 0, 0]\n",
+    );
+    let out = strato(&["simulate", file.to_str().unwrap(), "--duration", "1", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let ch = v["observer"]["channels"].as_array().unwrap();
+    assert_eq!(ch.len(), 6);
+    assert_eq!((ch[0]["declared_noise"].as_bool(), ch[3]["declared_noise"].as_bool()), (Some(true), Some(false)));
+    let fastest =
+        |c: &serde_json::Value| c["rates"].as_array().unwrap().iter().map(|r| r.as_f64().unwrap()).fold(0.0, f64::max);
+    assert!((fastest(&ch[0]) - 1.0).abs() < 0.05, "{}", ch[0]);
+    // The triple pole at omega_o = 20 rad/s.
+    for r in ch[3]["rates"].as_array().unwrap() {
+        assert!((r.as_f64().unwrap() - 20.0).abs() < 1e-3 * 20.0 + 0.5, "{}", ch[3]);
+    }
 }
 
 #[test]
@@ -56,6 +80,29 @@ fn bad_scenarios_exit_2_naming_the_key() {
         ("unknown.toml", "[controller]\nk9 = 1.0\n", "k9"),
         ("type.toml", "duration = \"long\"\n", "duration"),
         ("model.toml", "[model]\nm = -1.0\n", "model.m"),
+        // The sensors work: each new key refused with its section, name and range.
+        (
+            "noise.toml",
+            "[controller]\nmeasurement_noise = [0.1, 0.1, -0.1, 0, 0, 0]\n",
+            "controller.measurement_noise[3]",
+        ),
+        ("rate.toml", "[controller]\ndisturbance_rate = 0.0\n", "controller.disturbance_rate[1]"),
+        ("source.toml", "[controller]\nerror_source = \"filtered\"\n", "error_source"),
+        ("preset.toml", "[sensors]\nposition = \"galileo\"\n", "galileo"),
+        ("std.toml", "[sensors]\nattitude_std = -0.01\n", "sensors.attitude_std[1]"),
+        (
+            "divisor.toml",
+            "measurement = \"sampled\"\ndt = 0.01\n[sensors]\nposition_rate = 30.0\n",
+            "sensors.position_rate",
+        ),
+        (
+            "faster.toml",
+            "measurement = \"sampled\"\ndt = 0.01\n[sensors]\nattitude_rate = 200.0\n",
+            "sensors.attitude_rate",
+        ),
+        ("outage.toml", "measurement = \"sampled\"\n[sensors]\noutages = [[5.0, 4.0]]\n", "sensors.outages[1]"),
+        ("both.toml", "[noise]\nstd = [0.1, 0, 0, 0, 0, 0]\n[sensors]\nposition = \"rtk\"\n", "noise.std[1]"),
+        ("continuous.toml", "[sensors]\nposition_rate = 10.0\n", "sensors.position_rate"),
     ];
     for (name, text, key) in cases {
         let file = tmp(name, text);
@@ -208,7 +255,11 @@ fn paper_writes_csvs_figures_and_report() {
     for f in ["bnftsmc_continuous.csv", "bsmc_sampled_eso_100hz.csv", "bnftsmc_sampled_discrete_100hz.csv"] {
         assert!(files.contains(&f.to_string()), "no {f}");
     }
-    assert_eq!(files.iter().filter(|f| f.starts_with("fig") && f.ends_with(".svg")).count(), 15);
+    assert_eq!(files.iter().filter(|f| f.starts_with("fig") && f.ends_with(".svg")).count(), 16);
+    // The real-sensors section: three classes x two laws x three gains, each with two numbers.
+    assert!(files.contains(&"fig19_noise.svg".to_string()), "{files:?}");
+    let sensors = text.lines().filter(|l| ["RTK (", "SBAS (", "GPS ("].iter().any(|p| l.starts_with(p))).count();
+    assert_eq!(sensors, 18, "{text}");
     let fig = std::fs::read_to_string(dir.join("fig18_sample_rate.svg")).unwrap();
     assert!(fig.contains("diverged") && fig.contains("sample rate [Hz]") && !fig.contains("NaN"));
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
