@@ -122,6 +122,27 @@ impl Airship {
         self.kinetic(nu) + self.gravity_buoyancy(kin) + self.aerodynamic(nu)
     }
 
+    /// The model forces on the air-relative velocity nu_r in air of density `ratio` times `rho`:
+    /// kinetic terms on nu_r, buoyancy times the ratio (a constant-volume envelope), aerodynamics
+    /// (linear in the density) times the ratio (docs/model.md, "Wind").
+    pub fn forces_in_air(&self, kin: &Kinematics, nu_r: &Vector6, ratio: f64) -> Vector6 {
+        let e3 = kin.gravity_axis();
+        let gb = join(
+            &(e3 * (self.weight - self.params.buoyancy * ratio)),
+            &(self.r_g.cross(&e3) * self.weight),
+        );
+        self.kinetic(nu_r) + gb + self.aerodynamic(nu_r) * ratio
+    }
+
+    /// The force and moment of an accelerating air mass, a_w the air's acceleration in the body
+    /// frame: the pressure gradient that accelerates the displaced air (B / g, Froude-Krylov, at
+    /// the centre of volume) less the rigid body's part of M a_w, which is [m a_w; m r_g x a_w]
+    /// (docs/model.md, "Wind"). Zero for a steady uniform wind.
+    pub fn air_acceleration_force(&self, a_w: &Vector3, ratio: f64) -> Vector6 {
+        let p = &self.params;
+        join(&(a_w * (p.buoyancy * ratio / p.g - p.m)), &(-self.r_g.cross(a_w) * p.m))
+    }
+
     /// Body acceleration nu_dot = M^-1 (forces + u) for an applied input u (body frame).
     pub fn nu_dot(&self, kin: &Kinematics, nu: &Vector6, u: &Vector6) -> Vector6 {
         self.mass_inv * (self.forces(kin, nu) + u)

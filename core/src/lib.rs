@@ -5,7 +5,8 @@
 //! Disturbance and Actuator Saturation*, as corrected and completed in `docs/model.md`,
 //! `docs/control.md` and `docs/scenario.md` (the equations as implemented):
 //!
-//! * the 6-DOF airship model ([`params`], [`kinematics`], [`dynamics`], [`plant`]; docs/model.md),
+//! * the 6-DOF airship model ([`params`], [`kinematics`], [`dynamics`], [`plant`]; docs/model.md)
+//!   in still air or in a wind field ([`wind`], [`turbulence`]) and a standard atmosphere ([`atmosphere`]),
 //! * the paper's extended state observer ([`observer`]) and the discrete-time ESO of sampled
 //!   controllers ([`discrete_observer`]), behind one interface ([`sampled_observer`]),
 //! * BNFTSMC with its anti-windup auxiliary system ([`bnftsmc`], [`auxiliary`]; eqs. 37-50),
@@ -57,6 +58,7 @@ macro_rules! coded_enum {
 }
 pub(crate) use coded_enum;
 
+pub mod atmosphere;
 pub mod auxiliary;
 pub mod bnftsmc;
 pub mod bsmc;
@@ -82,6 +84,8 @@ pub mod schema;
 pub mod sensors;
 pub mod simulation;
 pub mod switching;
+pub mod turbulence;
+pub mod wind;
 
 /// Six-vector of f64: x1 = (zeta, gamma), x2, nu, u, ...
 pub type Vector6 = nalgebra::Vector6<f64>;
@@ -109,6 +113,8 @@ pub use scenario::{InitialState, Measurement, Scenario};
 pub use sensors::{AttitudeSensor, PositionSensor, Sensors};
 pub use simulation::{Sample, Simulation};
 pub use switching::Switching;
+pub use atmosphere::Atmosphere;
+pub use wind::{Wind, WindConfig};
 
 /// The six channels of x1 (and of x2, D, e1), in order.
 pub const AXES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];

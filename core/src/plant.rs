@@ -1,13 +1,17 @@
 //! The simulated airship: state (x1, nu) with x1_dot = R nu and
 //! nu_dot = M^-1 (f + u) + R^-1 (D(t) + d_extra) (docs/model.md: the lumped disturbance D is an
-//! acceleration in x2 coordinates), integrated by RK4 with u held over the step.
+//! acceleration in x2 coordinates), integrated by RK4 with u held over the step. In a wind field
+//! or the standard atmosphere the forces act on the air-relative velocity (docs/model.md, "Wind").
+use crate::atmosphere::Atmosphere;
 use crate::disturbance::Disturbance;
 use crate::dynamics::Airship;
 use crate::error::{ConfigError, StepError};
 use crate::kinematics::Kinematics;
 use crate::params::ModelParams;
+use crate::kinematics::{join, split};
 use crate::rk4::rk4;
-use crate::{all_finite, Vector6};
+use crate::wind::{Wind, WindConfig};
+use crate::{all_finite, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// Plant state: x1 = (zeta, gamma) in the earth frame and body velocities nu = (v, w).
@@ -42,7 +46,7 @@ impl PlantState {
     }
 }
 
-/// The airship with its disturbance.
+/// The airship with its disturbance, in its wind field and atmosphere.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plant {
     model: Airship,
@@ -50,13 +54,63 @@ pub struct Plant {
     pub disturbance: Disturbance,
     /// A further acceleration in x2 coordinates (the FMU's `d` input), held constant.
     pub extra: Vector6,
+    wind: Wind,
+    atmosphere: Atmosphere,
+    /// Still air and constant density: the derivative is exactly today's.
+    still: bool,
 }
 
 impl Plant {
-    /// Validates the parameters and the disturbance.
+    /// Validates the parameters and the disturbance; still air of constant density.
     pub fn new(params: ModelParams, disturbance: Disturbance) -> Result<Self, ConfigError> {
         disturbance.validate()?;
-        Ok(Self { model: Airship::new(params)?, disturbance, extra: Vector6::zeros() })
+        Ok(Self {
+            model: Airship::new(params)?,
+            disturbance,
+            extra: Vector6::zeros(),
+            wind: Wind::calm(),
+            atmosphere: Atmosphere::Constant,
+            still: true,
+        })
+    }
+
+    /// The same airship in the wind field `wind` (validated) and the atmosphere `atmosphere`.
+    pub fn with_environment(mut self, wind: &WindConfig, atmosphere: Atmosphere) -> Result<Self, ConfigError> {
+        self.wind = Wind::new(wind)?;
+        self.atmosphere = atmosphere;
+        self.still = self.wind.is_calm() && atmosphere == Atmosphere::Constant;
+        Ok(self)
+    }
+
+    /// The wind field.
+    pub fn wind(&self) -> &Wind {
+        &self.wind
+    }
+    /// The atmosphere.
+    pub fn atmosphere(&self) -> Atmosphere {
+        self.atmosphere
+    }
+
+    /// Moves the turbulence cache to t. No result changes; a loop calls it once per step so that
+    /// a step's cost does not grow with t (without it, turbulence is regenerated from the last
+    /// synced time at every evaluation).
+    pub fn sync_wind(&mut self, t: f64) {
+        self.wind.sync(t);
+    }
+
+    /// The wind W (NED) [m/s] at the airship at t and its rate along the path [m/s^2].
+    pub fn wind_at(&self, t: f64, x: &PlantState) -> Result<(Vector3, Vector3), StepError> {
+        let kin = Kinematics::of_x1(&x.x1)?;
+        let (v, _) = split(&x.nu);
+        Ok(self.wind.at(t, &Vector3::new(x.x1[0], x.x1[1], x.x1[2]), &(kin.r1 * v)))
+    }
+
+    /// The air-relative velocity v_r = v - R1^T W in the body frame [m/s] (airspeed |v_r|,
+    /// angle of attack atan2(w_r, u_r), sideslip asin(v_r / |v_r|)).
+    pub fn air_velocity(&self, t: f64, x: &PlantState) -> Result<Vector3, StepError> {
+        let kin = Kinematics::of_x1(&x.x1)?;
+        let (w, _) = self.wind_at(t, x)?;
+        Ok(split(&x.nu).0 - kin.r1.transpose() * w)
     }
 
     /// The model.
@@ -72,7 +126,27 @@ impl Plant {
     /// State derivative at (t, x) with the applied input u (body frame, already saturated).
     #[inline]
     pub fn derivative_with(&self, t: f64, x: &PlantState, kin: &Kinematics, u: &Vector6) -> PlantState {
+        if !self.still {
+            return self.derivative_in_air(t, x, kin, u);
+        }
         PlantState { x1: kin.r(&x.nu), nu: self.model.nu_dot(kin, &x.nu, u) + kin.r_inv(&self.lumped_disturbance(t)) }
+    }
+
+    /// The derivative in a wind field W(p, t) of the ISA or constant density (docs/model.md,
+    /// "Wind"): with v_c = R1^T W and a_w = R1^T dW/dt, nu_r = nu - (v_c, 0) obeys
+    /// M nu_r_dot = f(x1, nu_r) + u + f_a(a_w), and nu_dot = nu_r_dot + (a_w - w x v_c, 0) + R^-1 D.
+    fn derivative_in_air(&self, t: f64, x: &PlantState, kin: &Kinematics, u: &Vector6) -> PlantState {
+        let (v, w) = split(&x.nu);
+        let (wind, wind_dot) = self.wind.at(t, &Vector3::new(x.x1[0], x.x1[1], x.x1[2]), &(kin.r1 * v));
+        let r1t = kin.r1.transpose();
+        let v_c = r1t * wind;
+        let a_w = r1t * wind_dot;
+        let nu_r = join(&(v - v_c), &w);
+        let ratio = self.atmosphere.density_ratio(self.model.params().rho, -x.x1[2]);
+        let f = self.model.forces_in_air(kin, &nu_r, ratio) + self.model.air_acceleration_force(&a_w, ratio);
+        let nu_r_dot = self.model.mass_inv() * (f + u);
+        let carried = join(&(a_w - w.cross(&v_c)), &Vector3::zeros());
+        PlantState { x1: kin.r(&x.nu), nu: nu_r_dot + carried + kin.r_inv(&self.lumped_disturbance(t)) }
     }
 
     /// State derivative at (t, x) with the applied input u.
@@ -107,6 +181,16 @@ impl Plant {
         let n = crate::controller::substeps(h, max_step);
         let hs = h / n as f64;
         let mut s = *x;
+        if self.wind.turbulence().is_some() {
+            // A synced copy, so that a long interval does not regenerate turbulence per stage.
+            let mut local = *self;
+            for i in 0..n {
+                let ti = t + i as f64 * hs;
+                local.sync_wind(ti);
+                s = local.step(ti, &s, u, hs)?;
+            }
+            return Ok(s);
+        }
         for i in 0..n {
             s = self.step(t + i as f64 * hs, &s, u, hs)?;
         }

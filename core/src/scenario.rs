@@ -2,15 +2,17 @@
 //! airship model (the controller's nominal model), an optional relative plant mismatch, the
 //! reference, the disturbance, measurement noise and every controller setting. Defaults are the
 //! paper's scenario; the serde form is the scenario file (TOML for the CLI, JSON for wasm).
+use crate::atmosphere::Atmosphere;
 use crate::controller::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::error::ConfigError;
 use crate::noise::MeasurementNoise;
 use crate::params::ModelParams;
-use crate::plant::PlantState;
+use crate::plant::{Plant, PlantState};
 use crate::reference::Helix;
 use crate::sampled_observer::ObserverKind;
 use crate::sensors::Sensors;
+use crate::wind::WindConfig;
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
@@ -152,6 +154,17 @@ pub struct Scenario {
     pub sensors: Sensors,
     /// Controller gains, limits and law (its nominal model is `model`).
     pub controller: ControllerConfig,
+    /// The wind field the plant flies in (default: still air; not written when still).
+    #[serde(skip_serializing_if = "WindConfig::is_calm")]
+    pub wind: WindConfig,
+    /// The plant's air density: the model's constant `rho` (default; not written then) or ISA
+    /// 1976. The controller's nominal model keeps the constant `rho`.
+    #[serde(skip_serializing_if = "is_constant")]
+    pub atmosphere: Atmosphere,
+}
+
+fn is_constant(a: &Atmosphere) -> bool {
+    *a == Atmosphere::Constant
 }
 
 impl Default for Scenario {
@@ -169,6 +182,8 @@ impl Default for Scenario {
             noise: MeasurementNoise::default(),
             sensors: Sensors::default(),
             controller: ControllerConfig::default(),
+            wind: WindConfig::default(),
+            atmosphere: Atmosphere::Constant,
         }
     }
 }
@@ -183,6 +198,11 @@ impl Scenario {
             }
         }
         p
+    }
+
+    /// The simulated airship: the plant parameters, the disturbance, the wind and the atmosphere.
+    pub fn plant(&self) -> Result<Plant, ConfigError> {
+        Plant::new(self.plant_params(), self.disturbance)?.with_environment(&self.wind, self.atmosphere)
     }
 
     /// The controller configuration the run uses: the scenario's model as its nominal model, and
@@ -271,6 +291,7 @@ impl Scenario {
             }
         }
         self.disturbance.validate()?;
+        self.wind.validate()?;
         self.noise.validate()?;
         self.sensors.validate(self.dt)?;
         if self.sensors.has_noise() && !self.noise.is_zero() {

@@ -10,6 +10,8 @@ use crate::error_source::ErrorSource;
 use crate::params::ModelParams;
 use crate::sampled_observer::ObserverKind;
 use crate::switching::Switching;
+use crate::wind::WindConfig;
+use crate::atmosphere::Atmosphere;
 
 /// How a parameter is stored and exchanged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -302,6 +304,135 @@ pub static MODEL: [Parameter<ModelParams>; 21] = [
     model!("Cnr", cnr, "1/rad", "yaw damping", "<= 0 (damping)", |_, _, v| non_positive(v)),
 ];
 
+macro_rules! wind {
+    ($key:literal, $field:ident, $desc:literal, $unit:literal, $allowed:literal, $check:expr) => {
+        Parameter::<WindConfig> {
+            key: $key,
+            channels: 1,
+            units: [$unit; 6],
+            description: $desc,
+            allowed: $allowed,
+            kind: Kind::Real,
+            variability: Variability::Fixed,
+            get: |c, _| c.$field,
+            set: |c, _, v| c.$field = v,
+            check: $check,
+        }
+    };
+    ($key:literal, $field:ident[3], $desc:literal, $unit:literal, $allowed:literal, $check:expr) => {
+        Parameter::<WindConfig> {
+            key: $key,
+            channels: 3,
+            units: [$unit; 6],
+            description: $desc,
+            allowed: $allowed,
+            kind: Kind::Real,
+            variability: Variability::Fixed,
+            get: |c, i| c.$field[i],
+            set: |c, i, v| c.$field[i] = v,
+            check: $check,
+        }
+    };
+}
+
+/// The largest turbulence seed the table exchanges as a real number (2^53: every integer below
+/// it is exact in an f64).
+pub const MAX_WIND_SEED: f64 = 9_007_199_254_740_992.0;
+
+/// Every scalar and vector key of the scenario's `[wind]` table ([`WindConfig`]), in the order of
+/// its fields; the altitude `profile`, a list of up to [`crate::wind::MAX_PROFILE`] points, is
+/// validated by `WindConfig::validate` after these. Three-channel keys are north, east, down.
+#[rustfmt::skip] // one entry per line: the line that defines the parameter
+pub static WIND: [Parameter<WindConfig>; 11] = [
+    wind!("mean", mean[3], "mean wind, where the air moves to (north, east, down)", "m/s", "a finite number",
+        |_, _, v| finite(v)),
+    wind!("turbulence_probability", turbulence_probability,
+        "Dryden intensity by probability of exceedance (MIL-F-8785C high-altitude figure); 0 = off", "1",
+        "0 or one of 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6",
+        |_, _, v| v == 0.0 || crate::turbulence::exceedance_row(v).is_some()),
+    wind!("turbulence_altitude", turbulence_altitude, "altitude the exceedance figure is read at", "m",
+        "a finite number", |_, _, v| finite(v)),
+    wind!("turbulence_sigma", turbulence_sigma, "explicit Dryden std of each component (instead of the probability); 0 = off",
+        "m/s", ">= 0 and finite", |_, _, v| non_negative(v)),
+    wind!("turbulence_length", turbulence_length, "Dryden scale length L of each component", "m", "> 0 and finite",
+        |_, _, v| positive(v)),
+    wind!("turbulence_airspeed", turbulence_airspeed, "airspeed V the frozen field is crossed at; 0 = the mean wind's speed",
+        "m/s", ">= 0 and finite", |_, _, v| non_negative(v)),
+    wind!("turbulence_step", turbulence_step, "time step of the turbulence grid", "s", "0 < turbulence_step <= 10 s",
+        |_, _, v| v > 0.0 && v <= 10.0),
+    Parameter::<WindConfig> {
+        key: "seed",
+        channels: 1,
+        units: ONE,
+        description: "seed of the turbulence",
+        allowed: "a whole number 0 <= seed < 2^53",
+        kind: Kind::Real,
+        variability: Variability::Fixed,
+        get: |c, _| c.seed as f64,
+        set: |c, _, v| {
+            if (0.0..MAX_WIND_SEED).contains(&v) {
+                c.seed = v as u64
+            }
+        },
+        check: |_, _, v| (0.0..MAX_WIND_SEED).contains(&v) && v == libm::trunc(v),
+    },
+    wind!("gust_start", gust_start, "start of the 1-cosine gust", "s", "a finite number", |_, _, v| finite(v)),
+    wind!("gust_duration", gust_duration, "duration of the 1-cosine gust; 0 = no gust", "s", ">= 0 and finite",
+        |_, _, v| non_negative(v)),
+    wind!("gust_amplitude", gust_amplitude[3], "peak wind of the gust (north, east, down)", "m/s", "a finite number",
+        |_, _, v| finite(v)),
+];
+
+/// Quantities derived from [`WIND`]'s `mean` that a campaign draws: its horizontal speed and the
+/// direction it blows to (rad from north, clockwise). Setting one keeps the other and the down
+/// component.
+#[rustfmt::skip]
+pub static WIND_DERIVED: [Parameter<WindConfig>; 2] = [
+    Parameter::<WindConfig> {
+        key: "speed", channels: 1, units: ["m/s"; 6], description: "horizontal speed of the mean wind",
+        allowed: ">= 0 and finite", kind: Kind::Real, variability: Variability::Fixed,
+        get: |c, _| libm::hypot(c.mean[0], c.mean[1]),
+        set: |c, _, v| {
+            let dir = libm::atan2(c.mean[1], c.mean[0]);
+            c.mean[0] = v * libm::cos(dir);
+            c.mean[1] = v * libm::sin(dir);
+        },
+        check: |_, _, v| non_negative(v),
+    },
+    Parameter::<WindConfig> {
+        key: "direction", channels: 1, units: ["rad"; 6],
+        description: "direction the mean wind blows to, from north clockwise",
+        allowed: "a finite number", kind: Kind::Real, variability: Variability::Fixed,
+        get: |c, _| libm::atan2(c.mean[1], c.mean[0]),
+        set: |c, _, v| {
+            let speed = libm::hypot(c.mean[0], c.mean[1]);
+            c.mean[0] = speed * libm::cos(v);
+            c.mean[1] = speed * libm::sin(v);
+        },
+        check: |_, _, v| finite(v),
+    },
+];
+
+/// The plant's atmosphere, a scenario-level key kept apart from [`MODEL`] (whose entries are the
+/// reals of `ModelParams`, iterated by the FMU and C tables).
+pub static ATMOSPHERE: [Parameter<Atmosphere>; 1] = [Parameter::<Atmosphere> {
+    key: "atmosphere",
+    channels: 1,
+    units: ONE,
+    description: "air density of the plant: 1 = the model's constant rho, 2 = ISA 1976 at the altitude \
+                  (buoyancy scaled with it; the controller keeps the constant rho)",
+    allowed: "1 (constant) or 2 (isa)",
+    kind: Kind::Code(Atmosphere::CODES),
+    variability: Variability::Fixed,
+    get: |a, _| a.code() as f64,
+    set: |a, _, v| {
+        if let Some(x) = Atmosphere::from_code(code_of(v)) {
+            *a = x
+        }
+    },
+    check: |_, _, v| Atmosphere::from_code(code_of(v)).is_some() && v == code_of(v) as f64,
+}];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -338,6 +469,40 @@ mod tests {
             (p.set)(&mut m, 0, value);
         }
         assert_eq!(m, ModelParams::strato80());
+    }
+
+    #[test]
+    fn every_wind_key_is_a_scenario_key() {
+        // The table is the [wind] section: serialising the default yields the table's keys (the
+        // profile list is skipped when empty), and get/set round-trips a non-default table.
+        let json = serde_json::to_value(WindConfig::default()).unwrap();
+        let mut keys: std::vec::Vec<_> = json.as_object().unwrap().keys().cloned().collect();
+        keys.sort();
+        let mut table: std::vec::Vec<_> = WIND.iter().map(|p| p.key.to_string()).collect();
+        table.sort();
+        assert_eq!(keys, table);
+        let mut c = WindConfig { mean: [3.0, -4.0, 0.5], seed: 77, gust_duration: 2.0, ..WindConfig::default() };
+        let before = c;
+        for p in &WIND {
+            p.validate(&c).unwrap();
+            for i in 0..p.channels {
+                let v = (p.get)(&c, i);
+                (p.set)(&mut c, i, v);
+            }
+        }
+        assert_eq!(c, before);
+        let speed = find(&WIND_DERIVED, "speed").unwrap();
+        let dir = find(&WIND_DERIVED, "direction").unwrap();
+        assert!(((speed.get)(&c, 0) - 5.0).abs() < 1e-12);
+        speed.assign(&mut c, 0, 10.0).unwrap();
+        assert!((c.mean[0] - 6.0).abs() < 1e-12 && (c.mean[1] + 8.0).abs() < 1e-12 && c.mean[2] == 0.5);
+        dir.assign(&mut c, 0, core::f64::consts::FRAC_PI_2).unwrap();
+        assert!(c.mean[0].abs() < 1e-12 && (c.mean[1] - 10.0).abs() < 1e-12);
+        assert!(find(&WIND, "seed").unwrap().assign(&mut c, 0, 1.5).is_err());
+        let mut a = Atmosphere::Constant;
+        ATMOSPHERE[0].assign(&mut a, 0, 2.0).unwrap();
+        assert_eq!(a, Atmosphere::Isa);
+        assert!(ATMOSPHERE[0].assign(&mut a, 0, 3.0).is_err());
     }
 
     #[test]

@@ -136,7 +136,7 @@ impl Simulation {
     /// Validates the scenario and builds the loop at t = 0.
     pub fn new(scenario: &Scenario) -> Result<Self, ConfigError> {
         scenario.validate()?;
-        let plant = Plant::new(scenario.plant_params(), scenario.disturbance)?;
+        let plant = scenario.plant()?;
         let controller = TrackingController::with_reference(
             &scenario.controller_config(),
             ReferenceSource::Helix(scenario.reference),
@@ -230,6 +230,8 @@ impl Simulation {
             return Err(StepError::InvalidStep { dt });
         }
         let t = self.time();
+        // A cache move only (no result depends on it): keeps turbulence O(1) per step.
+        self.plant.sync_wind(t);
         let mut noise = self.noise;
         let n = noise.draw();
         let (y, fresh) = self.scenario.sensors.sample(self.k, t, dt, &(self.state.x1 + n), &self.held_y);
