@@ -167,6 +167,12 @@ pub const PARAMETERS: &[(&str, &str)] = &[
         "controller.<real key> | controller.<key>.position | controller.<key>.attitude",
         "a controller setting of core's table (docs/control.md): every channel, or channels x-z / phi-psi",
     ),
+    (
+        "wind.<key> | wind.<key>.north | wind.<key>.east | wind.<key>.down",
+        "a [wind] key of core's table (docs/model.md, e.g. turbulence_sigma, gust_start): every channel or one of \
+         mean / gust_amplitude; wind.speed, wind.direction: the mean wind's horizontal speed [m/s] and the \
+         direction it blows to [rad from north]",
+    ),
 ];
 
 const CHANNELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
@@ -363,6 +369,24 @@ fn apply_controller(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
     Some(())
 }
 
+/// A drawn `wind.<key>[.north|.east|.down]` of core's [wind] table or `wind.speed` /
+/// `wind.direction`; None for an unknown key. Out-of-range draws are refused by the case's
+/// validation, with the key.
+fn apply_wind(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
+    let (name, channel) = match key.rsplit_once('.') {
+        Some((n, c)) => (n, Some(["north", "east", "down"].iter().position(|x| *x == c)?)),
+        None => (key, None),
+    };
+    let p = strato_core::schema::find(&strato_core::schema::WIND, name)
+        .or_else(|| strato_core::schema::find(&strato_core::schema::WIND_DERIVED, name))?;
+    match channel {
+        Some(i) if i < p.channels && p.channels > 1 => (p.set)(&mut s.wind, i, v),
+        Some(_) => return None,
+        None => (0..p.channels).for_each(|i| (p.set)(&mut s.wind, i, v)),
+    }
+    Some(())
+}
+
 /// Applies one drawn value to a scenario.
 pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
     let unknown = || {
@@ -406,6 +430,7 @@ pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
         }
         "sensors" => apply_sensors(s, key, v).ok_or_else(unknown)?,
         "controller" => apply_controller(s, key, v).ok_or_else(unknown)?,
+        "wind" => apply_wind(s, key, v).ok_or_else(unknown)?,
         "limits" if key == "scale" => {
             let sat = s.controller.saturation().scaled(v.abs());
             s.controller.u_max = sat.u_max;
@@ -450,6 +475,25 @@ pub fn load(path: &std::path::Path) -> Result<CampaignConfig, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wind_keys_reach_the_scenario() {
+        // Every [wind] key of core's table, per channel, and the derived speed and direction.
+        let mut s = Scenario::default();
+        apply(&mut s, "wind.speed", 5.0).unwrap();
+        apply(&mut s, "wind.direction", std::f64::consts::FRAC_PI_2).unwrap();
+        assert!(s.wind.mean[0].abs() < 1e-12 && (s.wind.mean[1] - 5.0).abs() < 1e-12);
+        apply(&mut s, "wind.mean.down", 0.5).unwrap();
+        apply(&mut s, "wind.turbulence_sigma", 1.2).unwrap();
+        apply(&mut s, "wind.gust_amplitude", 2.0).unwrap();
+        apply(&mut s, "wind.gust_duration", 10.0).unwrap();
+        assert_eq!((s.wind.mean[2], s.wind.turbulence_sigma, s.wind.gust_amplitude), (0.5, 1.2, [2.0; 3]));
+        s.validate().unwrap();
+        assert!(apply(&mut s, "wind.gust_start.north", 1.0).is_err(), "a scalar has no channels");
+        assert!(apply(&mut s, "wind.gusts", 1.0).is_err());
+        apply(&mut s, "wind.turbulence_sigma", -1.0).unwrap();
+        assert_eq!(s.validate().unwrap_err().field, "turbulence_sigma");
+    }
 
     fn config() -> CampaignConfig {
         let mut c = CampaignConfig { runs: 10, ..CampaignConfig::default() };

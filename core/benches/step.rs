@@ -65,6 +65,23 @@ fn plant_step(c: &mut Criterion) {
     g.bench_function("rk4 step", |b| {
         b.iter(|| black_box(plant.step(black_box(1.0), black_box(&x), &u, 1e-3).unwrap()))
     });
+    // The same step in a mean wind, and with Dryden turbulence (synced once per step, as the
+    // simulation does): their ratios to "rk4 step" are the cost of the wind.
+    let mean = WindConfig { mean: [3.0, 4.0, 0.0], ..WindConfig::default() };
+    let windy = plant.with_environment(&mean, Atmosphere::Constant).unwrap();
+    g.bench_function("rk4 step, mean wind", |b| {
+        b.iter(|| black_box(windy.step(black_box(1.0), black_box(&x), &u, 1e-3).unwrap()))
+    });
+    let gusty = WindConfig { turbulence_probability: 1e-5, ..mean };
+    let mut turbulent = plant.with_environment(&gusty, Atmosphere::Isa).unwrap();
+    let mut t = 0.0;
+    g.bench_function("rk4 step, turbulence and isa", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            turbulent.sync_wind(t);
+            black_box(turbulent.step(black_box(t), black_box(&x), &u, 1e-3).unwrap())
+        })
+    });
     g.finish();
 }
 
