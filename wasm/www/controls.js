@@ -95,7 +95,7 @@ export class Controls {
   setupParameterControls(defaults) {
     const noise = this.parameters.get('measurement_noise');
     const declared = this.el('declared-noise');
-    declared.after(` declare it: ${noise.key} = the sensors' std`);
+    declared.after(` declare the noise (${noise.key} = the sensors' std)`);
     declared.closest('label').title = `${noise.description}; allowed ${noise.allowed}`;
     for (const el of this.parameterControls) {
       const p = this.parameters.get(el.dataset.parameter);
