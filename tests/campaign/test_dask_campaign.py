@@ -196,7 +196,8 @@ def test_the_example_campaign_equals_the_native_one(cluster: Cluster, tmp_path: 
     assert result["ran"] == result["appended"] == 24, "every row written once"
     assert result["chunks"] > 2, "more than one chunk per worker"
     # The comparison must exercise what the example declares: the continuous analysis beside
-    # both sampled observers, both laws, noise and disturbance scaling drawn per case.
+    # both sampled observers, both laws, the sensor noise (true / datasheet) and disturbance
+    # scaling drawn per case.
     lines = Path(want).read_text().splitlines()
     header = lines[0].split(",")
     rows = [line.split(",") for line in lines[1:]]
@@ -207,7 +208,8 @@ def test_the_example_campaign_equals_the_native_one(cluster: Cluster, tmp_path: 
         ("sampled", "eso"),
     }
     assert {r[col["law"]] for r in rows} == {"bnftsmc", "bsmc"}
-    assert len({r[col["noise.x"]] for r in rows}) == 24 and len({r[col["disturbance.scale"]] for r in rows}) == 24
+    assert len({r[col["sensors.position_scale"]] for r in rows}) == 24
+    assert len({r[col["disturbance.scale"]] for r in rows}) == 24
 
     # summary.txt is strato's, from the CSV: the native one but for the throughput line.
     def summary(d: Path) -> list[str]:
