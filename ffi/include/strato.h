@@ -92,7 +92,7 @@
  * Bytes of caller storage that hold one airship on every supported target
  * (`strato_airship_storage_size()` gives this target's exact need).
  */
-#define STRATO_AIRSHIP_STORAGE_SIZE 1536
+#define STRATO_AIRSHIP_STORAGE_SIZE 3072
 
 /**
  * `STRATO_AIRSHIP_STORAGE_SIZE` in 8-byte words.

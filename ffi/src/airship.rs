@@ -149,7 +149,7 @@ impl SimulatedAirship {
 
 /// Bytes of caller storage that hold one airship on every supported target
 /// (`strato_airship_storage_size()` gives this target's exact need).
-pub const STRATO_AIRSHIP_STORAGE_SIZE: usize = 1536;
+pub const STRATO_AIRSHIP_STORAGE_SIZE: usize = 3072;
 /// `STRATO_AIRSHIP_STORAGE_SIZE` in 8-byte words.
 pub const STRATO_AIRSHIP_STORAGE_WORDS: usize = STRATO_AIRSHIP_STORAGE_SIZE / 8;
 const _: () = assert!(handle::fits::<strato_airship>(STRATO_AIRSHIP_STORAGE_SIZE));
