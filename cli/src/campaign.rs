@@ -123,6 +123,9 @@ pub struct CampaignConfig {
     pub vary: BTreeMap<String, Distribution>,
     /// Pass criteria.
     pub criteria: Criteria,
+    /// The objective of `strato tune` (cli/src/tune/objective.rs); a campaign checks and ignores it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<crate::tune::Objective>,
 }
 
 impl Default for CampaignConfig {
@@ -137,6 +140,7 @@ impl Default for CampaignConfig {
             scenario: Scenario { duration: 120.0, ..Scenario::default() },
             vary: BTreeMap::new(),
             criteria: Criteria::default(),
+            objective: None,
         }
     }
 }
@@ -272,6 +276,9 @@ impl CampaignConfig {
         for (name, d) in &self.vary {
             d.validate(name)?;
             apply(&mut self.scenario.clone(), name, 0.0)?;
+        }
+        if let Some(o) = &self.objective {
+            o.validate()?;
         }
         self.scenario.validate().map_err(|e| e.to_string())
     }

@@ -230,7 +230,13 @@ fn bad_objective_keys_and_params_names_are_refused_with_the_name() {
         let o = strato(&["tune", &f, "--law", "bsmc", "--out", d.join("x").to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2));
         assert!(String::from_utf8_lossy(&o.stderr).contains(key), "{}", String::from_utf8_lossy(&o.stderr));
+        // `strato campaign` checks the table too (and otherwise ignores it).
+        let o = strato(&["campaign", &f, "--out", d.join("c").to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(key), "{}", String::from_utf8_lossy(&o.stderr));
     }
+    let f = write(&d, &(campaign(2.0) + "[objective]\nrms_attitude = 10.0\n"));
+    ok(&strato(&["campaign", &f, "--out", d.join("c").to_str().unwrap()]));
     let good = write(&d, &campaign(2.0));
     for (list, key) in [("c1,omega", "`omega`"), ("switching", "`switching`"), ("eta.yaw", "`eta.yaw`")] {
         let o = strato(&["tune", &good, "--law", "bsmc", "--params", list, "--out", d.join("y").to_str().unwrap()]);

@@ -14,7 +14,8 @@ mod state;
 
 use crate::campaign::{case_seed, CampaignConfig, Case};
 use indicatif::{ProgressBar, ProgressStyle};
-use objective::{CaseScore, Objective, Score};
+pub use objective::Objective;
+use objective::{CaseScore, Score};
 use optimizer::{Next, Settings, Told};
 use rayon::prelude::*;
 use space::Space;

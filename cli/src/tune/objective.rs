@@ -231,20 +231,13 @@ pub fn score(objective: &Objective, cases: &[CaseScore]) -> Score {
     }
 }
 
-/// Reads the `[objective]` table out of a campaign file's text: the campaign (without it) and
-/// the objective (default when absent). Bad keys and values are refused with the key named.
+/// A campaign file's text as the campaign (without its `[objective]`) and the objective (default
+/// when absent). Bad keys and values are refused with the key named.
 pub fn split_campaign(text: &str) -> Result<(CampaignConfig, Objective), String> {
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
-    let objective = match table.remove("objective") {
-        None => Objective::default(),
-        Some(v) => {
-            let o: Objective = v.try_into().map_err(|e: toml::de::Error| format!("[objective]: {}", e.message()))?;
-            o.validate()?;
-            o
-        }
-    };
-    let cfg: CampaignConfig = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| e.to_string())?;
+    let mut cfg: CampaignConfig = toml::from_str(text).map_err(|e| e.to_string())?;
     cfg.validate()?;
+    // The tune's stamp holds the campaign without it (the objective is stamped on its own).
+    let objective = cfg.objective.take().unwrap_or_default();
     Ok((cfg, objective))
 }
 
