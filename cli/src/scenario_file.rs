@@ -24,6 +24,12 @@ const UNITS: &[(&str, &str)] = &[
     ("disturbance.frequency_scale", "-, frequency factor"),
     ("noise.std", "m, m, m, rad, rad, rad: white noise on y"),
     ("noise.seed", "-"),
+    (
+        "sensors.position_rate",
+        "Hz, GNSS rate, 0 = every sample; also position = \"rtk\" | \"sbas\" | \"gps\" or position_std (m)",
+    ),
+    ("sensors.attitude_rate", "Hz, AHRS rate, 0 = every sample; also attitude = \"ahrs\" or attitude_std (rad)"),
+    ("sensors.outages", "s, [[t0, t1], ...]: no new position measurement for t0 <= t < t1"),
 ];
 
 /// The comment of a parameter-table entry: its unit (or its names, for a code), what it is and

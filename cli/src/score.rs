@@ -102,7 +102,8 @@ pub fn score(text: &str, origin: &str) -> Result<Metrics, String> {
             return Err(at(format!("t = {t}: allowed a finite time")));
         }
         if let Some(prev) = rows.last().map(|r: &Row| r.t) {
-            if !(t > prev) {
+            // t is finite here (checked above), so `<=` refuses exactly what is not increasing.
+            if t <= prev {
                 return Err(at(format!("t = {t} does not follow t = {prev}: times must increase")));
             }
         }
