@@ -37,6 +37,19 @@ fn ten_thousand_steps_allocate_nothing() {
     let plant = Plant::new(ModelParams::strato80(), Disturbance::default()).unwrap();
     let mut sim = Simulation::new(&Scenario { measurement: Measurement::Continuous, ..Scenario::default() }).unwrap();
     let mut sampled = Simulation::new(&Scenario { measurement: Measurement::Sampled, ..Scenario::default() }).unwrap();
+    // In wind, turbulence, a gust, the qzw profile and the ISA, in both measurement modes.
+    let wind = wind::WindConfig {
+        mean: [3.0, 4.0, 0.0],
+        profile: wind::Profile::qzw(),
+        turbulence_probability: 1e-5,
+        gust_start: 2.0,
+        gust_duration: 5.0,
+        gust_amplitude: [1.0, 0.0, 0.2],
+        ..wind::WindConfig::default()
+    };
+    let mut windy = [Measurement::Continuous, Measurement::Sampled].map(|measurement| {
+        Simulation::new(&Scenario { measurement, wind, atmosphere: Atmosphere::Isa, ..Scenario::default() }).unwrap()
+    });
     let mut x = InitialState::default().state();
     let mut t = 0.0;
     COUNTING.with(|c| c.set(true));
@@ -47,6 +60,9 @@ fn ten_thousand_steps_allocate_nothing() {
         x = plant.step(t, &x, &out.u, 1e-3).unwrap();
         sim.step().unwrap();
         sampled.step().unwrap();
+        for w in windy.iter_mut() {
+            w.step().unwrap();
+        }
         t += 1e-3;
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
