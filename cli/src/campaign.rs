@@ -376,7 +376,7 @@ fn apply_controller(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
     Some(())
 }
 
-/// A drawn `wind.<key>[.north|.east|.down]` of core's [wind] table or `wind.speed` /
+/// A drawn `wind.<key>[.north|.east|.down]` of core's \[wind\] table or `wind.speed` /
 /// `wind.direction`; None for an unknown key. Out-of-range draws are refused by the case's
 /// validation, with the key.
 fn apply_wind(s: &mut Scenario, key: &str, v: f64) -> Option<()> {

@@ -15,9 +15,9 @@ use strato_core::{AttitudeSensor, ErrorSource, Law, Measurement, PositionSensor,
 const SEEDS: u64 = 4;
 /// Noise seeds per figure point.
 const FIGURE_SEEDS: u64 = 2;
-/// Position noise std of the figure's points [m].
+/// Position noise std of the figure's points \[m\].
 const FIGURE_STD: [f64; 8] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.4, 1.0, 2.5];
-/// The sample time of the section [s].
+/// The sample time of the section \[s\].
 const DT: f64 = 0.01;
 
 /// The figure file and its caption.

@@ -34,10 +34,10 @@ const LAYERS: [(f64, f64); 7] = [
     (51_000.0, -0.0028),
     (71_000.0, -0.002),
 ];
-/// Geometric altitudes the density is clamped to [m] (the 1976 tables run from -5 km to 86 km).
+/// Geometric altitudes the density is clamped to \[m\] (the 1976 tables run from -5 km to 86 km).
 pub const ISA_RANGE: [f64; 2] = [-5_000.0, 86_000.0];
 
-/// ISA 1976 density [kg/m^3] at geometric altitude `z_up` [m] (clamped to [`ISA_RANGE`]; NaN in,
+/// ISA 1976 density [kg/m^3] at geometric altitude `z_up` \[m\] (clamped to [`ISA_RANGE`]; NaN in,
 /// the sea-level density out, so no step sees a NaN from here).
 pub fn isa_density(z_up: f64) -> f64 {
     let z = if z_up.is_nan() { 0.0 } else { z_up.clamp(ISA_RANGE[0], ISA_RANGE[1]) };
@@ -68,7 +68,7 @@ fn layer(t_b: f64, p_b: f64, l: f64, dh: f64) -> (f64, f64) {
 }
 
 impl Atmosphere {
-    /// The plant's density over the model's `rho` at altitude `z_up` [m]: 1 for `constant`.
+    /// The plant's density over the model's `rho` at altitude `z_up` \[m\]: 1 for `constant`.
     /// Aerodynamic forces and buoyancy scale with it.
     pub fn density_ratio(self, rho: f64, z_up: f64) -> f64 {
         match self {

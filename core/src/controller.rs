@@ -100,7 +100,7 @@ pub struct ControllerConfig {
     pub u_max: [f64; 6],
     /// Lower actuator limits [N, N m].
     pub u_min: [f64; 6],
-    /// Longest RK4 substep of the controller state when one call advances a long interval [s].
+    /// Longest RK4 substep of the controller state when one call advances a long interval \[s\].
     pub max_step: f64,
     /// The controller's own (nominal) model; equals the plant unless a mismatch is wanted.
     /// Not part of the `[controller]` table: a scenario's `[model]` is the nominal model.
@@ -214,7 +214,7 @@ pub struct ControllerState {
     /// Auxiliary state lambda2.
     pub lambda2: Vector6,
     /// Per group (position, attitude): the time predicted since that group's last correction
-    /// [s], the interval its next correction's gains follow; 0 before the first. With every
+    /// \[s\], the interval its next correction's gains follow; 0 before the first. With every
     /// sample fresh, both are the last committed interval.
     pub interval: [f64; 2],
 }
@@ -249,7 +249,7 @@ impl ControllerState {
 }
 
 /// A measurement farther than this from the position estimate, on any axis, restarts the
-/// controller from it [m] (docs/control.md, "Initial state and the first sample").
+/// controller from it \[m\] (docs/control.md, "Initial state and the first sample").
 pub const REACQUIRE_DISTANCE: f64 = 1e3;
 
 /// Bounds of a physically meaningful controller state (docs/control.md, "Divergence guard"):

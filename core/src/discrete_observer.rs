@@ -22,7 +22,7 @@ use crate::kalman::{self, Pole};
 use crate::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
 use crate::{Vector3, Vector6};
 
-/// The slowest sample time the discrete observer is meant for [s] (docs/control.md).
+/// The slowest sample time the discrete observer is meant for \[s\] (docs/control.md).
 pub const MAX_SAMPLE_TIME: f64 = 0.1;
 
 /// The per-channel bandwidth omega_o [rad/s] of the discrete observer, or, where a measurement
@@ -139,7 +139,7 @@ impl DiscreteObserver {
 /// The discrete observer's gains at one sample time, and its error system's poles per channel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ObserverReport {
-    /// The sample time T [s].
+    /// The sample time T \[s\].
     pub sample_time: f64,
     /// Per channel: true where the gains are the Kalman gains of a declared noise.
     pub declared: [bool; 6],

@@ -14,7 +14,7 @@ pub struct Sinusoid {
     pub amplitude: f64,
     /// Angular frequency [rad/s].
     pub omega: f64,
-    /// Phase [rad].
+    /// Phase \[rad\].
     pub phase: f64,
 }
 

@@ -73,7 +73,7 @@ impl Airship {
         &self.mass_inv
     }
 
-    /// Kinetic energy nu^T M nu / 2 [J].
+    /// Kinetic energy nu^T M nu / 2 \[J\].
     pub fn kinetic_energy(&self, nu: &Vector6) -> f64 {
         0.5 * nu.dot(&(self.mass * nu))
     }
@@ -127,10 +127,7 @@ impl Airship {
     /// (linear in the density) times the ratio (docs/model.md, "Wind").
     pub fn forces_in_air(&self, kin: &Kinematics, nu_r: &Vector6, ratio: f64) -> Vector6 {
         let e3 = kin.gravity_axis();
-        let gb = join(
-            &(e3 * (self.weight - self.params.buoyancy * ratio)),
-            &(self.r_g.cross(&e3) * self.weight),
-        );
+        let gb = join(&(e3 * (self.weight - self.params.buoyancy * ratio)), &(self.r_g.cross(&e3) * self.weight));
         self.kinetic(nu_r) + gb + self.aerodynamic(nu_r) * ratio
     }
 

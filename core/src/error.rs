@@ -61,7 +61,7 @@ pub enum StepError {
     },
     /// |theta| so close to 90 deg that R2 is singular (docs/model.md, Kinematics).
     SingularAttitude {
-        /// The pitch angle that was refused [rad].
+        /// The pitch angle that was refused \[rad\].
         theta: f64,
     },
     /// The step would have produced a non-finite state (e.g. a diverged run).
@@ -82,7 +82,7 @@ pub enum StepError {
     NoSample,
     /// A step size that is not strictly positive.
     InvalidStep {
-        /// The refused step [s].
+        /// The refused step \[s\].
         dt: f64,
     },
 }

@@ -96,6 +96,7 @@ pub type Vector3 = nalgebra::Vector3<f64>;
 /// 3x3 matrix of f64.
 pub type Matrix3 = nalgebra::Matrix3<f64>;
 
+pub use atmosphere::Atmosphere;
 pub use controller::{ControlOutput, ControllerConfig, ControllerState, Law, TrackingController};
 pub use discrete_observer::{DiscreteObserver, ObserverReport};
 pub use disturbance::Disturbance;
@@ -113,7 +114,6 @@ pub use scenario::{InitialState, Measurement, Scenario};
 pub use sensors::{AttitudeSensor, PositionSensor, Sensors};
 pub use simulation::{Sample, Simulation};
 pub use switching::Switching;
-pub use atmosphere::Atmosphere;
 pub use wind::{Wind, WindConfig};
 
 /// The six channels of x1 (and of x2, D, e1), in order.

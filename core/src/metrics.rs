@@ -22,32 +22,32 @@ pub struct Metrics {
     pub ise_force: f64,
     /// ISE of the applied torque [N^2 m^2 s].
     pub ise_torque: f64,
-    /// e1 at the end of the run (position [m], attitude [rad]).
+    /// e1 at the end of the run (position \[m\], attitude \[rad\]).
     pub final_error: [f64; 6],
-    /// Time after which |zeta_e| < 1 m for good [s]; `None` if it never settles.
+    /// Time after which |zeta_e| < 1 m for good \[s\]; `None` if it never settles.
     pub settle_1m: Option<f64>,
-    /// Time after which |zeta_e| < 0.1 m for good [s].
+    /// Time after which |zeta_e| < 0.1 m for good \[s\].
     pub settle_0p1m: Option<f64>,
     /// Peak |sat(u)| per channel [N, N m].
     pub peak_u: [f64; 6],
     /// Total variation of sat(u) per second, per channel [N/s, N m/s].
     pub tv_u: [f64; 6],
     /// RMS of |zeta_e| over the samples with t >= the accumulator's RMS start (the second half
-    /// of a scenario) [m]; 0 when none.
+    /// of a scenario) \[m\]; 0 when none.
     #[serde(default)]
     pub rms_pos: f64,
-    /// RMS of |gamma_e| (yaw wrapped) over the same samples [rad].
+    /// RMS of |gamma_e| (yaw wrapped) over the same samples \[rad\].
     #[serde(default)]
     pub rms_att: f64,
 }
 
 impl Metrics {
-    /// |zeta_e| at the end of the run [m].
+    /// |zeta_e| at the end of the run \[m\].
     pub fn final_position_error(&self) -> f64 {
         let e = &self.final_error;
         libm::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
     }
-    /// |gamma_e| at the end of the run [rad].
+    /// |gamma_e| at the end of the run \[rad\].
     pub fn final_attitude_error(&self) -> f64 {
         let e = &self.final_error;
         libm::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])

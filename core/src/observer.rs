@@ -46,7 +46,7 @@ impl Observer {
         self.bandwidth
     }
 
-    /// The longest sample time for which h l dt <= 0.1 [s].
+    /// The longest sample time for which h l dt <= 0.1 \[s\].
     pub fn max_sample_time(&self) -> f64 {
         MAX_SAMPLED_BANDWIDTH_STEP / self.bandwidth
     }

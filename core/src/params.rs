@@ -57,13 +57,13 @@ impl Preset {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModelParams {
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub m: f64,
-    /// Added mass along x [kg].
+    /// Added mass along x \[kg\].
     pub a11: f64,
-    /// Added mass along y [kg].
+    /// Added mass along y \[kg\].
     pub a22: f64,
-    /// Added mass along z [kg].
+    /// Added mass along z \[kg\].
     pub a33: f64,
     /// Roll inertia incl. added inertia [kg m^2].
     #[serde(rename = "Jx")]
@@ -77,11 +77,11 @@ pub struct ModelParams {
     /// Product of inertia [kg m^2].
     #[serde(rename = "Jxz")]
     pub jxz: f64,
-    /// Centre of gravity, x [m].
+    /// Centre of gravity, x \[m\].
     pub x_g: f64,
-    /// Centre of gravity, y [m].
+    /// Centre of gravity, y \[m\].
     pub y_g: f64,
-    /// Centre of gravity, z (positive below the centre of volume) [m].
+    /// Centre of gravity, z (positive below the centre of volume) \[m\].
     pub z_g: f64,
     /// Air density [kg/m^3].
     pub rho: f64,
@@ -89,7 +89,7 @@ pub struct ModelParams {
     pub g: f64,
     /// Envelope volume [m^3].
     pub vol: f64,
-    /// Buoyancy B [N].
+    /// Buoyancy B \[N\].
     pub buoyancy: f64,
     /// Zero-lift drag coefficient.
     #[serde(rename = "CD0")]
@@ -193,7 +193,7 @@ impl ModelParams {
         }
     }
 
-    /// Weight W = m g [N].
+    /// Weight W = m g \[N\].
     pub fn weight(&self) -> f64 {
         self.m * self.g
     }

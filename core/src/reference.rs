@@ -31,7 +31,7 @@ impl ReferencePoint {
 
 /// A desired trajectory.
 pub trait Reference {
-    /// The reference at time t [s].
+    /// The reference at time t \[s\].
     fn at(&self, t: f64) -> ReferencePoint;
 }
 
@@ -40,13 +40,13 @@ pub trait Reference {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Helix {
-    /// Radius [m] (500).
+    /// Radius \[m\] (500).
     pub radius: f64,
     /// Angular rate [rad/s] (0.01).
     pub omega: f64,
     /// Climb rate [m/s] (1; NED z decreases).
     pub climb_rate: f64,
-    /// Altitude at t = 0 [m] (20 000).
+    /// Altitude at t = 0 \[m\] (20 000).
     pub altitude: f64,
 }
 

@@ -112,7 +112,7 @@ pub struct HeldSample<'a> {
 
 /// The two operations of an observer in a sampled controller.
 pub trait SampledObserver {
-    /// The a-posteriori estimate at y from the a-priori one, predicted over `interval` [s]
+    /// The a-posteriori estimate at y from the a-priori one, predicted over `interval` \[s\]
     /// (0 before the first prediction).
     fn correct(&self, prior: &Estimate, y: &Vector6, interval: f64) -> Estimate;
     /// The a-priori estimate at the end of an interval h, from the corrected one, with `held`
@@ -127,9 +127,9 @@ pub trait SampledObserver {
 pub struct SamplingAdvice {
     /// Which observer.
     pub observer: ObserverKind,
-    /// The sample time [s].
+    /// The sample time \[s\].
     pub sample_time: f64,
-    /// The longest sample time the observer is meant for [s].
+    /// The longest sample time the observer is meant for \[s\].
     pub max_sample_time: f64,
     /// The ESO bandwidth h l [rad/s] (observer = eso), or the largest omega_o (discrete).
     pub bandwidth: f64,

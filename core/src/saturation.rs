@@ -3,7 +3,7 @@
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
-/// Per-channel actuator limits: forces [N] then torques [N m].
+/// Per-channel actuator limits: forces \[N\] then torques [N m].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Saturation {

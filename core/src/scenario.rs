@@ -41,9 +41,9 @@ impl Measurement {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialState {
-    /// zeta0 [m].
+    /// zeta0 \[m\].
     pub position: [f64; 3],
-    /// gamma0 = (phi, theta, psi) [rad].
+    /// gamma0 = (phi, theta, psi) \[rad\].
     pub attitude: [f64; 3],
     /// v0 [m/s].
     pub velocity: [f64; 3],
@@ -130,11 +130,11 @@ impl<'de> Deserialize<'de> for Mismatch {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
-    /// Sample time [s] (and the RK4 step of `continuous` measurement).
+    /// Sample time \[s\] (and the RK4 step of `continuous` measurement).
     pub dt: f64,
-    /// Longest RK4 substep of the plant in `sampled` measurement [s]; 0 = `controller.max_step`.
+    /// Longest RK4 substep of the plant in `sampled` measurement \[s\]; 0 = `controller.max_step`.
     pub plant_max_step: f64,
     /// Measurement mode.
     pub measurement: Measurement,
@@ -224,7 +224,7 @@ impl Scenario {
         }
     }
 
-    /// The plant's longest RK4 substep in `sampled` measurement [s].
+    /// The plant's longest RK4 substep in `sampled` measurement \[s\].
     pub fn plant_step(&self) -> f64 {
         if self.plant_max_step > 0.0 {
             self.plant_max_step

@@ -4,6 +4,7 @@
 //! Validation, the scenario comments of `strato scenario --print-default`, the FMU variable rows,
 //! the C header's comments and the bindings all read these tables (docs/control.md, "Defaults and
 //! allowed ranges"; docs/model.md, "Validity of the parameters").
+use crate::atmosphere::Atmosphere;
 use crate::controller::{ControllerConfig, Law};
 use crate::error::ConfigError;
 use crate::error_source::ErrorSource;
@@ -11,7 +12,6 @@ use crate::params::ModelParams;
 use crate::sampled_observer::ObserverKind;
 use crate::switching::Switching;
 use crate::wind::WindConfig;
-use crate::atmosphere::Atmosphere;
 
 /// How a parameter is stored and exchanged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

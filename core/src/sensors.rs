@@ -24,7 +24,7 @@ pub enum PositionSensor {
 }
 
 impl PositionSensor {
-    /// The std per axis [m].
+    /// The std per axis \[m\].
     pub fn std(self) -> [f64; 3] {
         match self {
             PositionSensor::Rtk => [0.02; 3],
@@ -44,7 +44,7 @@ pub enum AttitudeSensor {
 }
 
 impl AttitudeSensor {
-    /// The std per axis (roll, pitch, heading) [rad].
+    /// The std per axis (roll, pitch, heading) \[rad\].
     pub fn std(self) -> [f64; 3] {
         match self {
             AttitudeSensor::Ahrs => [0.0035, 0.0035, 0.017],
@@ -109,17 +109,17 @@ pub struct Sensors {
     /// Attitude sensor class, setting `attitude_std`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub attitude: Option<AttitudeSensor>,
-    /// White-noise std of x, y, z [m]; overrides the class; one number sets all three.
+    /// White-noise std of x, y, z \[m\]; overrides the class; one number sets all three.
     #[serde(skip_serializing_if = "Option::is_none", deserialize_with = "one_or_three")]
     pub position_std: Option<[f64; 3]>,
-    /// White-noise std of phi, theta, psi [rad]; overrides the class; one number sets all three.
+    /// White-noise std of phi, theta, psi \[rad\]; overrides the class; one number sets all three.
     #[serde(skip_serializing_if = "Option::is_none", deserialize_with = "one_or_three")]
     pub attitude_std: Option<[f64; 3]>,
-    /// Position measurement rate [Hz]; 0 = every sample. Must divide the sample rate.
+    /// Position measurement rate \[Hz\]; 0 = every sample. Must divide the sample rate.
     pub position_rate: f64,
-    /// Attitude measurement rate [Hz]; 0 = every sample. Must divide the sample rate.
+    /// Attitude measurement rate \[Hz\]; 0 = every sample. Must divide the sample rate.
     pub attitude_rate: f64,
-    /// Position outages [[t0, t1], ...] [s]: no new position measurement for t0 <= t < t1.
+    /// Position outages [[t0, t1], ...] \[s\]: no new position measurement for t0 <= t < t1.
     pub outages: Outages,
 }
 

@@ -19,7 +19,7 @@ use crate::Vector6;
 /// Everything recorded at one sample t_k (before the step from t_k).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sample {
-    /// t_k [s].
+    /// t_k \[s\].
     pub t: f64,
     /// Plant x1 = (zeta, gamma).
     pub x1: Vector6,
@@ -177,7 +177,7 @@ impl Simulation {
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }
-    /// Current time t_k [s]. Time advances by adding dt (t_{k+1} = t_k + dt), exactly as a
+    /// Current time t_k \[s\]. Time advances by adding dt (t_{k+1} = t_k + dt), exactly as a
     /// co-simulation master or a fixed-rate C loop does, so that those runs match bit for bit.
     pub fn time(&self) -> f64 {
         self.t

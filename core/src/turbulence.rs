@@ -11,7 +11,7 @@ use libm::{exp, expm1, floor, sqrt};
 /// MIL-F-8785C, Figure 7 (high-altitude intensity against altitude, by probability of
 /// exceedance): the probabilities of the seven curves.
 pub const EXCEEDANCE: [f64; 7] = [2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6];
-/// The figure's altitudes [ft].
+/// The figure's altitudes \[ft\].
 pub const EXCEEDANCE_ALTITUDE_FT: [f64; 12] =
     [500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0, 75000.0, 80000.0];
 /// The figure's intensities sigma [ft/s], one row per probability of [`EXCEEDANCE`].
@@ -25,7 +25,7 @@ pub const EXCEEDANCE_SIGMA_FT: [[f64; 12]; 7] = [
     [15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1],
     [18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2],
 ];
-/// The high-altitude scale length of MIL-F-8785C, L_u = L_v = L_w = 1750 ft [m].
+/// The high-altitude scale length of MIL-F-8785C, L_u = L_v = L_w = 1750 ft \[m\].
 pub const HIGH_ALTITUDE_LENGTH: f64 = 1750.0 * FOOT;
 const FOOT: f64 = 0.3048;
 
@@ -34,7 +34,7 @@ pub fn exceedance_row(p: f64) -> Option<usize> {
     EXCEEDANCE.iter().position(|&q| q == p)
 }
 
-/// The figure's sigma [m/s] for curve `row` at altitude `z_up` [m], linear in altitude between
+/// The figure's sigma [m/s] for curve `row` at altitude `z_up` \[m\], linear in altitude between
 /// the figure's points and held beyond them.
 pub fn exceedance_sigma(row: usize, z_up: f64) -> f64 {
     let h = z_up / FOOT;
@@ -57,11 +57,11 @@ pub fn exceedance_sigma(row: usize, z_up: f64) -> f64 {
 /// x'' = -x1 / T^2 - 2 x' / T + xi, output c0 x1 + c1 x1'.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrydenFilter {
-    /// Grid step [s].
+    /// Grid step \[s\].
     pub step: f64,
     /// Intensity sigma [m/s].
     pub sigma: f64,
-    /// Time constant T = L / V [s].
+    /// Time constant T = L / V \[s\].
     pub tau: f64,
     phi_u: f64,
     gain_u: f64,
@@ -88,8 +88,8 @@ fn tail(y: f64, n: u32) -> f64 {
 }
 
 impl DrydenFilter {
-    /// The filter of intensity sigma [m/s], scale length [m], airspeed [m/s] on a grid of `step`
-    /// [s] (all > 0 and finite; the wind table validates them).
+    /// The filter of intensity sigma [m/s], scale length \[m\], airspeed [m/s] on a grid of `step`
+    /// \[s\] (all > 0 and finite; the wind table validates them).
     pub fn new(sigma: f64, length: f64, airspeed: f64, step: f64) -> Self {
         let tau = length / airspeed;
         let a = 1.0 / tau;

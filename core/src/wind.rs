@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// The most points of an altitude profile (a fixed-size table: scenarios stay `Copy`).
 pub const MAX_PROFILE: usize = 16;
 
-/// The quasi-zero-wind preset `profile = "qzw"`: (altitude [m], north, east [m/s]). An assumed
+/// The quasi-zero-wind preset `profile = "qzw"`: (altitude \[m\], north, east [m/s]). An assumed
 /// shape (docs/model.md, "Wind"): summer mid-latitude westerlies weakening above the tropopause
 /// to a minimum near 20 km, easterlies above.
 pub const QZW_PROFILE: [[f64; 3]; 7] = [
@@ -26,7 +26,7 @@ pub const QZW_PROFILE: [[f64; 3]; 7] = [
     [26_000.0, 0.0, -13.0],
 ];
 
-/// An altitude profile: points (altitude [m], north, east [m/s]) with increasing altitude; the
+/// An altitude profile: points (altitude \[m\], north, east [m/s]) with increasing altitude; the
 /// wind is linear between them and constant beyond the ends. Empty: no profile.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Profile {
@@ -52,7 +52,7 @@ impl Profile {
     pub fn as_slice(&self) -> &[[f64; 3]] {
         &self.points[..self.len]
     }
-    /// Horizontal wind (north, east, 0) and its derivative with altitude at altitude h [m].
+    /// Horizontal wind (north, east, 0) and its derivative with altitude at altitude h \[m\].
     pub fn at(&self, h: f64) -> (Vector3, Vector3) {
         let p = self.as_slice();
         let (Some(first), Some(last)) = (p.first(), p.last()) else {
@@ -117,21 +117,21 @@ pub struct WindConfig {
     /// Turbulence intensity by probability of exceedance (MIL-F-8785C high-altitude figure):
     /// 0 (off) or one of 2e-1, 1e-1, 1e-2 (light), 1e-3 (moderate), 1e-4, 1e-5 (severe), 1e-6.
     pub turbulence_probability: f64,
-    /// Altitude the figure is read at [m].
+    /// Altitude the figure is read at \[m\].
     pub turbulence_altitude: f64,
     /// Explicit turbulence std sigma [m/s] of each component (instead of the probability); 0 = off.
     pub turbulence_sigma: f64,
-    /// Scale length L of the three components [m] (MIL-F-8785C high altitude: 1750 ft).
+    /// Scale length L of the three components \[m\] (MIL-F-8785C high altitude: 1750 ft).
     pub turbulence_length: f64,
     /// Airspeed V at which the frozen field is crossed [m/s]; 0 = the mean wind's speed.
     pub turbulence_airspeed: f64,
-    /// Time step of the turbulence grid [s].
+    /// Time step of the turbulence grid \[s\].
     pub turbulence_step: f64,
     /// Seed of the turbulence.
     pub seed: u64,
-    /// Start of the 1-cosine gust [s].
+    /// Start of the 1-cosine gust \[s\].
     pub gust_start: f64,
-    /// Its duration [s]; 0 = no gust.
+    /// Its duration \[s\]; 0 = no gust.
     pub gust_duration: f64,
     /// Its peak wind (north, east, down) [m/s].
     pub gust_amplitude: [f64; 3],

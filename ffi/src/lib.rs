@@ -4,7 +4,7 @@
 //! varying rate: opaque handles (`strato_controller`, `strato_airship`,
 //! `strato_metrics_accumulator`) owned by the caller, made on the heap by `_new` or in the
 //! caller's storage by `_init`, and released with their `_free` (one generic mechanism,
-//! [`handle`]); plain config structs led by their size and filled by `_default` functions; and a
+//! `handle`); plain config structs led by their size and filled by `_default` functions; and a
 //! `strato_status` from every fallible call. The header `include/strato.h` is generated from this
 //! crate by cbindgen (see `tests/header.rs`).
 //!
@@ -14,7 +14,7 @@
 //! traps (panic = abort) instead of returning `STRATO_STATUS_PANIC`. Every other function and
 //! every status value is the same in both.
 //!
-//! Boundary rules, enforced in [`boundary`]: every exported function runs inside one panic
+//! Boundary rules, enforced in `boundary`: every exported function runs inside one panic
 //! guard, NULL pointers are refused with `STRATO_STATUS_NULL_ARGUMENT` before anything is read,
 //! a config whose size is not this library's is refused with `STRATO_STATUS_VERSION_MISMATCH`
 //! before anything past its size is read, out-parameters are written only on success, a refused
@@ -23,6 +23,9 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
+// cbindgen copies these doc comments into strato.h, where `[s]` and `[m]` are the units a C
+// reader expects; rustdoc would read them as links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 mod boundary;
 mod handle;

@@ -273,13 +273,13 @@ impl WasmSimulation {
         js(self.live.set_measurement(measurement))
     }
 
-    /// Sample time and RK4 step [s]; restarts.
+    /// Sample time and RK4 step \[s\]; restarts.
     #[wasm_bindgen(js_name = setDt)]
     pub fn set_dt(&mut self, dt: f64) -> Result<(), JsError> {
         js(self.live.set_dt(dt))
     }
 
-    /// Simulated time [s]; restarts.
+    /// Simulated time \[s\]; restarts.
     #[wasm_bindgen(js_name = setDuration)]
     pub fn set_duration(&mut self, duration: f64) -> Result<(), JsError> {
         js(self.live.set_duration(duration))
@@ -327,7 +327,7 @@ impl WasmSimulation {
         Ok(report.map_or(JsValue::UNDEFINED, |r| parse(&r)))
     }
 
-    /// The white-noise std per channel of y (x, y, z [m], phi, theta, psi [rad]) the run draws:
+    /// The white-noise std per channel of y (x, y, z \[m\], phi, theta, psi \[rad\]) the run draws:
     /// core's figures for the `sensors` classes (or their explicit std), else `noise.std`. Set
     /// `controller.measurement_noise` to it to declare the noise the sensors have (a plain array,
     /// so that it goes into a scenario object as it is).
@@ -336,7 +336,7 @@ impl WasmSimulation {
         self.live.measurement_std().into_iter().map(JsValue::from_f64).collect()
     }
 
-    /// Current time t_k [s].
+    /// Current time t_k \[s\].
     #[wasm_bindgen(getter)]
     pub fn time(&self) -> f64 {
         self.live.simulation().time()
@@ -392,11 +392,11 @@ impl WasmController {
         self.step_fresh(t, y, 3.0, h)
     }
 
-    /// One sample: y (x, y, z [m], phi, theta, psi [rad]) measured at t [s], of which the groups
+    /// One sample: y (x, y, z \[m\], phi, theta, psi \[rad\]) measured at t \[s\], of which the groups
     /// in the mask `fresh` are new measurements (bit 0 = 1: position, bit 1 = 2: attitude; 3 =
-    /// both), held for h [s] (default: the sample time). A stale group is predicted, not
-    /// corrected, and its values in y are not used. Returns sat(u) (6 values: forces [N],
-    /// torques [N m]). A refused sample throws core's reason and changes nothing.
+    /// both), held for h \[s\] (default: the sample time). A stale group is predicted, not
+    /// corrected, and its values in y are not used. Returns sat(u) (6 values: forces \[N\],
+    /// torques \[N m\]). A refused sample throws core's reason and changes nothing.
     #[wasm_bindgen(js_name = stepFresh)]
     pub fn step_fresh(
         &mut self,
@@ -425,7 +425,7 @@ impl WasmController {
         self.live.observer_report_json(sample_time).map(|r| parse(&r)).map_err(|e| JsError::new(&e))
     }
 
-    /// The configured sample time [s].
+    /// The configured sample time \[s\].
     #[wasm_bindgen(getter, js_name = sampleTime)]
     pub fn sample_time(&self) -> f64 {
         self.live.sample_time()

@@ -39,12 +39,12 @@ impl LiveController {
         &self.inner
     }
 
-    /// The configured sample time [s].
+    /// The configured sample time \[s\].
     pub fn sample_time(&self) -> f64 {
         self.sample_time
     }
 
-    /// One sample: y (x, y, z [m], phi, theta, psi [rad]) measured at t, of which the `fresh`
+    /// One sample: y (x, y, z \[m\], phi, theta, psi \[rad\]) measured at t, of which the `fresh`
     /// groups are new, held for h (the sample time if None). Returns sat(u). A refused sample
     /// (core's message) changes nothing.
     pub fn step(&mut self, t: f64, y: &[f64], fresh: Freshness, h: Option<f64>) -> Result<[f64; 6], String> {

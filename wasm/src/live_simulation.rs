@@ -183,14 +183,14 @@ impl LiveSimulation {
         self.scenario().measurement_noise().std
     }
 
-    /// Sample time and RK4 step [s].
+    /// Sample time and RK4 step \[s\].
     pub fn set_dt(&mut self, dt: f64) -> Result<(), String> {
         let mut s = *self.scenario();
         s.dt = dt;
         self.set_scenario(&s)
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn set_duration(&mut self, duration: f64) -> Result<(), String> {
         let mut s = *self.scenario();
         s.duration = duration;

@@ -16,7 +16,7 @@ pub struct Dim {
     pub name: String,
     /// Core's parameter key.
     pub key: &'static str,
-    /// Channels this coordinate sets (0..6), or [0] for a scalar.
+    /// Channels this coordinate sets (0..6), or \[0\] for a scalar.
     pub channels: Vec<usize>,
     /// Start values per channel.
     pub start: Vec<f64>,

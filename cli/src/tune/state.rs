@@ -34,7 +34,7 @@ pub struct Record {
     pub rms_pos: Option<f64>,
     /// Mean RMS |gamma_e| over t >= criteria.after of the finished cases.
     pub rms_att: Option<f64>,
-    /// "ok", "refused: <core's message>" or "stopped: <first reason>".
+    /// `"ok"`, `"refused: <core's message>"` or `"stopped: <first reason>"`.
     pub status: String,
 }
 
