@@ -319,8 +319,31 @@ struct Pending {
     y_used: Vector6,
     /// The intervals since each group's last correction, before this sample.
     interval: [f64; 2],
-    /// The discrete observer's gains each fresh group was corrected with, for the cache.
-    gains: [Option<(f64, CorrectionGains)>; 2],
+}
+
+/// Per group, the discrete observer's gains for the last interval it was corrected after:
+/// computed once per interval length, not per sample (six `exp`, or the Riccati solution of a
+/// declared noise). A memo of a pure function of the configuration and the interval, filled at
+/// the sample that first needs an interval: two controllers that differ only in it behave alike,
+/// so it takes no part in equality (a refused step that filled it still "changed nothing").
+#[derive(Debug, Clone, Default)]
+struct GainCache([Option<(f64, CorrectionGains)>; 2]);
+
+impl PartialEq for GainCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl GainCache {
+    /// The gains of group g for `interval`, computed into the memo when it holds another.
+    fn get(&mut self, g: usize, interval: f64, observer: &DiscreteObserver) -> &CorrectionGains {
+        let slot = &mut self.0[g];
+        if !matches!(slot, Some((i, _)) if *i == interval) {
+            *slot = None;
+        }
+        &slot.get_or_insert_with(|| (interval, observer.gains(interval))).1
+    }
 }
 
 /// The sampled-data tracking controller.
@@ -337,10 +360,8 @@ pub struct TrackingController {
     state: ControllerState,
     initialized: bool,
     pending: Option<Pending>,
-    /// Per group, the discrete observer's gains for the last interval it was corrected after
-    /// (computed once per interval length, not per sample: six `exp`, or the Riccati solution
-    /// of a declared noise).
-    gains: [Option<(f64, CorrectionGains)>; 2],
+    /// The discrete observer's gains per group and interval.
+    gains: GainCache,
 }
 
 impl TrackingController {
@@ -371,7 +392,7 @@ impl TrackingController {
             state: ControllerState::default(),
             initialized: false,
             pending: None,
-            gains: [None; 2],
+            gains: GainCache::default(),
         };
         c.reset();
         Ok(c)
@@ -528,29 +549,39 @@ impl TrackingController {
         }
     }
 
-    fn sample(&self, t: f64, y: &Vector6, fresh: Freshness) -> Result<Pending, StepError> {
+    fn sample(&mut self, t: f64, y: &Vector6, fresh: Freshness) -> Result<Pending, StepError> {
         check_inputs(t, y)?;
         let (base, restarted) = self.seen_from(y, fresh);
         let prior = base.estimate();
         let mut y_used = *y;
-        for i in (0..6).filter(|&i| !fresh.channel(i)) {
-            y_used[i] = prior.x1[i];
+        if fresh != Freshness::ALL {
+            for i in (0..6).filter(|&i| !fresh.channel(i)) {
+                y_used[i] = prior.x1[i];
+            }
         }
         let kin = Kinematics::of_x1(&y_used)?;
-        let mut gains = [None; 2];
         let post = match self.config.observer {
             ObserverKind::Discrete => {
-                for (g, slot) in gains.iter_mut().enumerate() {
-                    let interval = base.interval[g];
-                    // No interval yet (the first sample, where x1_hat- = y): nothing to correct.
-                    if fresh.group(g) && interval > 0.0 {
-                        *slot = Some(match self.gains[g] {
-                            Some((i, cached)) if i == interval => (i, cached),
-                            _ => (interval, self.discrete.gains(interval)),
-                        });
+                // No interval yet (the first sample, where x1_hat- = y): nothing to correct.
+                let due = |g: usize| fresh.group(g) && base.interval[g] > 0.0;
+                if due(0) && due(1) && base.interval[0] == base.interval[1] {
+                    // Both groups fresh after the same interval (every sample, without multi-rate
+                    // sensors): one set of gains for all six channels.
+                    DiscreteObserver::correct_with(self.gains.get(0, base.interval[0], &self.discrete), &prior, y)
+                } else {
+                    let mut post = prior;
+                    for g in (0..2).filter(|&g| due(g)) {
+                        let full = DiscreteObserver::correct_with(
+                            self.gains.get(g, base.interval[g], &self.discrete),
+                            &prior,
+                            y,
+                        );
+                        for i in 3 * g..3 * g + 3 {
+                            (post.x1[i], post.x2[i], post.d[i]) = (full.x1[i], full.x2[i], full.d[i]);
+                        }
                     }
+                    post
                 }
-                DiscreteObserver::correct_groups(&gains, &prior, y)
             }
             // The paper's ESO corrects inside its derivative, over the interval.
             ObserverKind::Eso => self.eso.correct(&prior, y, base.interval[0]),
@@ -592,7 +623,7 @@ impl TrackingController {
             fresh,
         };
         let lambda = AuxState { lambda1: base.lambda1, lambda2: base.lambda2 };
-        Ok(Pending { out, post, lambda, kin, drift, y_used, interval: base.interval, gains })
+        Ok(Pending { out, post, lambda, kin, drift, y_used, interval: base.interval })
     }
 
     /// Advances over [t_k, t_k + h) from the output of the current sample, with y_k and sat(u_k)
@@ -637,11 +668,6 @@ impl TrackingController {
             lambda2: aux.lambda2,
             interval: core::array::from_fn(|g| if p.out.fresh.group(g) { h } else { p.interval[g] + h }),
         };
-        for (cache, used) in self.gains.iter_mut().zip(p.gains) {
-            if used.is_some() {
-                *cache = used;
-            }
-        }
         self.initialized = true;
         self.pending = None;
         Ok(())

@@ -104,27 +104,6 @@ impl DiscreteObserver {
         ObserverReport { sample_time: t, declared: core::array::from_fn(|i| self.noise[i] > 0.0), gains, poles }
     }
 
-    /// The correction of each group (0 = position, 1 = attitude) that has gains; a group
-    /// without (stale, or before the first interval) keeps its a-priori estimate exactly.
-    pub fn correct_groups(gains: &[Option<(f64, CorrectionGains)>; 2], prior: &Estimate, y: &Vector6) -> Estimate {
-        match gains {
-            [Some((_, g)), Some((_, h))] if g == h => Self::correct_with(g, prior, y),
-            [None, None] => *prior,
-            _ => {
-                let mut post = *prior;
-                for (grp, slot) in gains.iter().enumerate() {
-                    if let Some((_, g)) = slot {
-                        let full = Self::correct_with(g, prior, y);
-                        for i in 3 * grp..3 * grp + 3 {
-                            (post.x1[i], post.x2[i], post.d[i]) = (full.x1[i], full.x2[i], full.d[i]);
-                        }
-                    }
-                }
-                post
-            }
-        }
-    }
-
     /// The correction with gains already computed for the interval.
     pub fn correct_with(g: &CorrectionGains, prior: &Estimate, y: &Vector6) -> Estimate {
         let e = crate::observer::Observer::output_error(y, &prior.x1);
