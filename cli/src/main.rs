@@ -326,7 +326,14 @@ fn main() -> ExitCode {
                     eprintln!("strato: --case needs the campaign file as SCENARIO");
                     return ExitCode::from(2);
                 }
-                (None, Some(file)) => match scenario_file::load(file) {
+                // Validated with the flags applied: `--measurement sampled` makes a file with sensor
+                // rates valid as run.
+                (None, Some(file)) => match scenario_file::read(file).and_then(|s| {
+                    let mut run = s;
+                    opts.apply(&mut run);
+                    run.validate().map_err(|e| scenario_file::ScenarioError(format!("{}: {e}", file.display())))?;
+                    Ok(s)
+                }) {
                     Ok(s) => Some(s),
                     Err(e) => {
                         eprintln!("strato: {e}");

@@ -117,15 +117,28 @@ impl std::fmt::Display for ScenarioError {
 
 /// Parses and validates a scenario file.
 pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-    let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError(format!("{origin}: {e}")))?;
+    let s = parse_unvalidated(text, origin)?;
     s.validate().map_err(|e| ScenarioError(format!("{origin}: {e}")))?;
     Ok(s)
 }
 
+fn parse_unvalidated(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+    toml::from_str(text).map_err(|e| ScenarioError(format!("{origin}: {e}")))
+}
+
+fn text_of(path: &std::path::Path) -> Result<String, ScenarioError> {
+    std::fs::read_to_string(path).map_err(|e| ScenarioError(format!("{}: {e}", path.display())))
+}
+
 /// Reads, parses and validates a scenario file.
 pub fn load(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError(format!("{}: {e}", path.display())))?;
-    parse(&text, &path.display().to_string())
+    parse(&text_of(path)?, &path.display().to_string())
+}
+
+/// Reads and parses a scenario file whose command-line overrides come before its validation
+/// (`simulate --measurement sampled` on a file with sensor rates is valid as run).
+pub fn read(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
+    parse_unvalidated(&text_of(path)?, &path.display().to_string())
 }
 
 #[cfg(test)]

@@ -51,6 +51,26 @@ fn json_has_the_documented_keys() {
 }
 
 #[test]
+fn flags_apply_before_the_file_is_validated() {
+    // Sensor rates need sampled measurement: a file without it runs when the flag gives it.
+    let file = tmp("rates.toml", "[sensors]\nposition_rate = 10.0\n");
+    let out = strato(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--measurement",
+        "sampled",
+        "--dt",
+        "0.01",
+        "--duration",
+        "1",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (err, _) = refused(&["simulate", file.to_str().unwrap(), "--duration", "1", "--json"]);
+    assert!(err.contains("sensors.position_rate"), "{err}");
+}
+
+#[test]
 fn json_reports_the_observer_gains_of_a_declared_noise() {
     // SBAS noise declared on position at 100 Hz: Kalman gains there (their poles near the
     // Butterworth radius (q^2 / (sigma^2 T))^(1/6) = 1 rad/s), the triple pole elsewhere.
