@@ -258,9 +258,11 @@ pub fn controller_parameters() -> impl Iterator<Item = &'static Parameter<Contro
     CONTROLLER.iter().chain(CONTROLLER_INITIAL.iter())
 }
 
-macro_rules! model {
-    ($key:literal, $field:ident, $unit:literal, $desc:literal, $allowed:literal, $check:expr) => {
-        Parameter::<ModelParams> {
+/// One real, fixed (set before initialisation), single-channel field of a table of `$ty`: the
+/// shape every model and wind entry shares.
+macro_rules! fixed_real {
+    ($ty:ty, $key:literal, $field:ident, $unit:literal, $desc:literal, $allowed:literal, $check:expr) => {
+        Parameter::<$ty> {
             key: $key,
             channels: 1,
             units: [$unit; 6],
@@ -272,6 +274,12 @@ macro_rules! model {
             set: |p, _, v| p.$field = v,
             check: $check,
         }
+    };
+}
+
+macro_rules! model {
+    ($key:literal, $field:ident, $unit:literal, $desc:literal, $allowed:literal, $check:expr) => {
+        fixed_real!(ModelParams, $key, $field, $unit, $desc, $allowed, $check)
     };
 }
 
@@ -306,18 +314,7 @@ pub static MODEL: [Parameter<ModelParams>; 21] = [
 
 macro_rules! wind {
     ($key:literal, $field:ident, $desc:literal, $unit:literal, $allowed:literal, $check:expr) => {
-        Parameter::<WindConfig> {
-            key: $key,
-            channels: 1,
-            units: [$unit; 6],
-            description: $desc,
-            allowed: $allowed,
-            kind: Kind::Real,
-            variability: Variability::Fixed,
-            get: |c, _| c.$field,
-            set: |c, _, v| c.$field = v,
-            check: $check,
-        }
+        fixed_real!(WindConfig, $key, $field, $unit, $desc, $allowed, $check)
     };
     ($key:literal, $field:ident[3], $desc:literal, $unit:literal, $allowed:literal, $check:expr) => {
         Parameter::<WindConfig> {
