@@ -106,7 +106,7 @@ pub use error_source::ErrorSource;
 pub use kinematics::Kinematics;
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use params::{ModelParams, Preset};
-pub use plant::{Plant, PlantState};
+pub use plant::{AirData, Plant, PlantState};
 pub use reference::{Helix, Reference, ReferencePoint, ReferenceSource, SampledReference};
 pub use sampled_observer::{Freshness, ObserverKind, SampledObserver, SamplingAdvice};
 pub use saturation::Saturation;

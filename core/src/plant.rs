@@ -46,6 +46,30 @@ impl PlantState {
     }
 }
 
+/// Air data of the body-frame air-relative velocity v_r = (u_r, v_r, w_r): airspeed |v_r| [m/s],
+/// angle of attack alpha = atan2(w_r, u_r) [rad] and sideslip beta = asin(v_r / |v_r|) [rad]
+/// (both 0 at zero airspeed, where they are undefined).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct AirData {
+    /// |v_r| [m/s].
+    pub airspeed: f64,
+    /// atan2(w_r, u_r) [rad].
+    pub alpha: f64,
+    /// asin(v_r / |v_r|) [rad].
+    pub beta: f64,
+}
+
+impl AirData {
+    /// From the body-frame air-relative velocity.
+    pub fn of(v_r: &Vector3) -> Self {
+        let airspeed = v_r.norm();
+        if airspeed == 0.0 {
+            return Self::default();
+        }
+        Self { airspeed, alpha: libm::atan2(v_r[2], v_r[0]), beta: libm::asin((v_r[1] / airspeed).clamp(-1.0, 1.0)) }
+    }
+}
+
 /// The airship with its disturbance, in its wind field and atmosphere.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plant {
@@ -80,6 +104,18 @@ impl Plant {
         self.atmosphere = atmosphere;
         self.still = self.wind.is_calm() && atmosphere == Atmosphere::Constant;
         Ok(self)
+    }
+
+    /// Holds a uniform external wind `w` (NED) [m/s] added to the field (the airship FMU's and
+    /// libstrato's `wind` inputs); zero restores the field alone, bit for bit.
+    pub fn set_external_wind(&mut self, w: Vector3) {
+        self.wind.set_external(w);
+        self.still = self.wind.is_calm() && self.atmosphere == Atmosphere::Constant;
+    }
+
+    /// Air data at (t, x): airspeed, angle of attack and sideslip.
+    pub fn air_data(&self, t: f64, x: &PlantState) -> Result<AirData, StepError> {
+        Ok(AirData::of(&self.air_velocity(t, x)?))
     }
 
     /// The wind field.
@@ -261,6 +297,43 @@ mod tests {
             x = p.step(k as f64 * 0.1, &x, &Vector6::zeros(), 0.1).unwrap();
         }
         assert!(p.model().kinetic_energy(&x.nu) < e0);
+    }
+
+    #[test]
+    fn an_external_wind_is_the_same_as_a_mean_wind() {
+        // The held external input is added to the field: a plant with external w and one with
+        // mean w fly the same (the FMU's wind inputs and a scenario's [wind] mean agree).
+        let w = Vector3::new(3.0, -4.0, 0.5);
+        let mut ext = plant_without(Disturbance::default(), true);
+        ext.set_external_wind(w);
+        let cfg = WindConfig { mean: [3.0, -4.0, 0.5], ..WindConfig::default() };
+        let field = plant_without(Disturbance::default(), true).with_environment(&cfg, Atmosphere::Constant).unwrap();
+        let mut a = PlantState {
+            x1: Vector6::new(0.0, 0.0, -20000.0, 0.0, 0.0, 0.3),
+            nu: Vector6::new(5.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        };
+        let mut b = a;
+        let u = Vector6::new(100.0, 0.0, 0.0, 0.0, 0.0, 10.0);
+        for k in 0..500 {
+            a = ext.step(k as f64 * 0.1, &a, &u, 0.1).unwrap();
+            b = field.step(k as f64 * 0.1, &b, &u, 0.1).unwrap();
+        }
+        assert_eq!(a, b);
+        let air = ext.air_data(50.0, &a).unwrap();
+        assert!((air.airspeed - ext.air_velocity(50.0, &a).unwrap().norm()).abs() < 1e-12);
+        // Zero restores still air exactly.
+        ext.set_external_wind(Vector3::zeros());
+        let still = plant_without(Disturbance::default(), true);
+        assert_eq!(ext.step(0.0, &a, &u, 0.1).unwrap(), still.step(0.0, &a, &u, 0.1).unwrap());
+    }
+
+    #[test]
+    fn air_data_angles() {
+        // Pure surge: no angles; equal surge and heave: alpha = 45 deg; pure sway: beta = 90 deg.
+        assert_eq!(AirData::of(&Vector3::new(5.0, 0.0, 0.0)), AirData { airspeed: 5.0, alpha: 0.0, beta: 0.0 });
+        assert!((AirData::of(&Vector3::new(1.0, 0.0, 1.0)).alpha - core::f64::consts::FRAC_PI_4).abs() < 1e-15);
+        assert!((AirData::of(&Vector3::new(0.0, 2.0, 0.0)).beta - core::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(AirData::of(&Vector3::zeros()), AirData::default());
     }
 
     #[test]

@@ -239,12 +239,20 @@ pub struct Wind {
     mean: Vector3,
     gust: Vector3,
     turbulence: Option<Turbulence>,
+    /// A uniform wind held from outside (a co-simulated weather model), added to the field.
+    external: Vector3,
 }
 
 impl Wind {
     /// Still air.
     pub fn calm() -> Self {
-        Self { config: WindConfig::default(), mean: Vector3::zeros(), gust: Vector3::zeros(), turbulence: None }
+        Self {
+            config: WindConfig::default(),
+            mean: Vector3::zeros(),
+            gust: Vector3::zeros(),
+            turbulence: None,
+            external: Vector3::zeros(),
+        }
     }
 
     /// Validates the table and builds its turbulence generator.
@@ -265,6 +273,7 @@ impl Wind {
             mean: Vector3::from(config.mean),
             gust: Vector3::from(config.gust_amplitude),
             turbulence,
+            external: Vector3::zeros(),
         })
     }
 
@@ -272,9 +281,20 @@ impl Wind {
     pub fn config(&self) -> &WindConfig {
         &self.config
     }
-    /// True for still air.
+    /// True for still air (no field and no external wind).
     pub fn is_calm(&self) -> bool {
-        self.config.is_calm()
+        self.config.is_calm() && self.external == Vector3::zeros()
+    }
+
+    /// Holds the uniform external wind `w` (NED) [m/s] until the next call. A held value has no
+    /// rate: a co-simulation that changes it between steps applies a step in the wind, whose
+    /// impulse on the added mass is not modelled (docs/model.md, "Wind").
+    pub fn set_external(&mut self, w: Vector3) {
+        self.external = w;
+    }
+    /// The held external wind.
+    pub fn external(&self) -> Vector3 {
+        self.external
     }
     /// The turbulence generator, if any.
     pub fn turbulence(&self) -> Option<&Turbulence> {
@@ -294,7 +314,7 @@ impl Wind {
         let (prof, slope) = self.config.profile.at(-p[2]);
         let (g, g_dot) = gust(&self.gust, self.config.gust_start, self.config.gust_duration, t);
         let (tb, tb_dot) = self.turbulence.as_ref().map_or((Vector3::zeros(), Vector3::zeros()), |tb| tb.at(t));
-        (self.mean + prof + g + tb, slope * (-p_dot[2]) + g_dot + tb_dot)
+        (self.mean + self.external + prof + g + tb, slope * (-p_dot[2]) + g_dot + tb_dot)
     }
 }
 
