@@ -13,7 +13,7 @@ pub struct Trace {
     /// Line colour.
     pub color: RGBColor,
     /// Rows of `Sample::values()`.
-    pub rows: Vec<[f64; 79]>,
+    pub rows: Vec<[f64; 83]>,
 }
 
 /// Column index of a sample field by name.
@@ -164,7 +164,7 @@ fn chart_2d<'a, 'b>(
 }
 
 /// The first trace's reference, dashed black; `point` gives a row's (x, y).
-fn draw_reference(chart: &mut Chart2d, traces: &[Trace], point: impl Fn(&[f64; 79]) -> (f64, f64) + Clone) -> Res {
+fn draw_reference(chart: &mut Chart2d, traces: &[Trace], point: impl Fn(&[f64; 83]) -> (f64, f64) + Clone) -> Res {
     if let Some(t) = traces.first() {
         chart
             .draw_series(DashedLineSeries::new(t.rows.iter().map(point), 6, 4, REF.stroke_width(1)))?
@@ -175,7 +175,7 @@ fn draw_reference(chart: &mut Chart2d, traces: &[Trace], point: impl Fn(&[f64; 7
 }
 
 /// One trace, solid in its colour and labelled with its law; `point` gives a row's (x, y).
-fn draw_trace(chart: &mut Chart2d, t: &Trace, point: impl Fn(&[f64; 79]) -> (f64, f64)) -> Res {
+fn draw_trace(chart: &mut Chart2d, t: &Trace, point: impl Fn(&[f64; 83]) -> (f64, f64)) -> Res {
     chart
         .draw_series(LineSeries::new(t.rows.iter().map(point), t.color.stroke_width(1)))?
         .label(t.label.as_str())

@@ -14,7 +14,7 @@ use crate::plant::{Plant, PlantState};
 use crate::reference::{Reference, ReferenceSource};
 use crate::rk4::{rk4, OdeState};
 use crate::scenario::{Measurement, Scenario};
-use crate::Vector6;
+use crate::{Vector3, Vector6};
 
 /// Everything recorded at one sample t_k (before the step from t_k).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -47,15 +47,19 @@ pub struct Sample {
     pub d_hat: Vector6,
     /// Sliding variable s.
     pub s: Vector6,
+    /// The total wind at the airship W (NED) [m/s] (zero in still air).
+    pub wind: Vector3,
+    /// Airspeed |v_r| [m/s] (the ground speed |v| in still air).
+    pub airspeed: f64,
 }
 
 impl Sample {
     /// Column names of [`Sample::values`], for CSV headers and the wasm batch layout.
-    pub const COLUMNS: [&'static str; 79] = COLUMN_NAMES;
+    pub const COLUMNS: [&'static str; 83] = COLUMN_NAMES;
 
     /// All values in the order of [`Sample::COLUMNS`].
-    pub fn values(&self) -> [f64; 79] {
-        let mut out = [0.0; 79];
+    pub fn values(&self) -> [f64; 83] {
+        let mut out = [0.0; 83];
         out[0] = self.t;
         let groups = [
             &self.x1,
@@ -77,12 +81,14 @@ impl Sample {
                 out[1 + 6 * g + i] = v[i];
             }
         }
+        out[79..82].copy_from_slice(self.wind.as_slice());
+        out[82] = self.airspeed;
         out
     }
 }
 
 #[rustfmt::skip] // one line per signal group
-const COLUMN_NAMES: [&str; 79] = [
+const COLUMN_NAMES: [&str; 83] = [
     "t",
     "x", "y", "z", "phi", "theta", "psi",
     "u", "v", "w", "p", "q", "r",
@@ -97,6 +103,7 @@ const COLUMN_NAMES: [&str; 79] = [
     "D_x", "D_y", "D_z", "D_phi", "D_theta", "D_psi",
     "Dhat_x", "Dhat_y", "Dhat_z", "Dhat_phi", "Dhat_theta", "Dhat_psi",
     "s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi",
+    "wind_north", "wind_east", "wind_down", "airspeed",
 ];
 
 pub use crate::plant::PLANT_VELOCITY_BOUNDS;
@@ -238,7 +245,7 @@ impl Simulation {
         let kin = Kinematics::of_x1(&self.state.x1)?;
         let x2 = kin.r(&self.state.nu);
         let out = *self.controller.output_fresh(t, &y, fresh)?;
-        let sample = self.sample(t, x2, &out);
+        let sample = self.sample(t, x2, &out)?;
         match self.scenario.measurement {
             Measurement::Sampled => {
                 // The plant first: the controller's commit is the last thing that can refuse.
@@ -276,9 +283,11 @@ impl Simulation {
         Ok(sample)
     }
 
-    fn sample(&self, t: f64, x2: Vector6, out: &ControlOutput) -> Sample {
+    fn sample(&self, t: f64, x2: Vector6, out: &ControlOutput) -> Result<Sample, StepError> {
         let e1 = out.reference.error_of(&self.state.x1);
-        Sample {
+        let (wind, _) = self.plant.wind_at(t, &self.state)?;
+        let airspeed = self.plant.air_velocity(t, &self.state)?.norm();
+        Ok(Sample {
             t,
             x1: self.state.x1,
             nu: self.state.nu,
@@ -293,7 +302,9 @@ impl Simulation {
             d: self.plant.lumped_disturbance(t),
             d_hat: out.d_hat,
             s: out.s,
-        }
+            wind,
+            airspeed,
+        })
     }
 
     /// Runs up to `n` more steps (stopping at the end of the scenario), passing each sample to

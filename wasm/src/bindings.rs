@@ -59,7 +59,7 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
-/// Names of the 79 values of each sample in a `run` batch, in order.
+/// Names of the 83 values of each sample in a `run` batch, in order.
 #[wasm_bindgen]
 pub fn columns() -> Vec<String> {
     Sample::COLUMNS.iter().map(|c| (*c).to_owned()).collect()
@@ -166,7 +166,7 @@ impl WasmSimulation {
     }
 
     /// Advances up to `n` steps and returns their samples (every `every`-th from t = 0, default
-    /// all) as one Float64Array of 79 values per sample (`columns()`). Empty once finished. A
+    /// all) as one Float64Array of 83 values per sample (`columns()`). Empty once finished. A
     /// step core refuses (e.g. `diverged: ...`) ends the batch early; the next call throws it.
     pub fn run(&mut self, n: u32, every: Option<u32>) -> Result<Float64Array, JsError> {
         let batch = self.live.run(u64::from(n), u64::from(every.unwrap_or(1))).map_err(|e| JsError::new(&e))?;

@@ -1,5 +1,5 @@
 //! The closed loop a page drives: a validated [`Scenario`], the core [`Simulation`] built from it,
-//! and a reusable buffer that receives sample batches (79 columns each, [`Sample::COLUMNS`]).
+//! and a reusable buffer that receives sample batches (83 columns each, [`Sample::COLUMNS`]).
 //!
 //! Every setter builds the modified scenario, lets core validate it and build a fresh
 //! simulation, and only then replaces the current one: a refused value leaves the run exactly as
@@ -45,7 +45,7 @@ impl LiveSimulation {
     }
 
     /// Advances up to `n` steps (never past the end of the scenario) and returns the samples of
-    /// those steps, every `every`-th one counted from t = 0 (1 = all), 79 values each. The
+    /// those steps, every `every`-th one counted from t = 0 (1 = all), 83 values each. The
     /// metrics always cover every step, whatever is returned.
     ///
     /// A step core refuses (a diverged run, a singular attitude) changes nothing and ends the
