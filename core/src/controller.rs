@@ -12,299 +12,28 @@
 //! Every sampled run (the native `sampled` simulation, the FMU, the C ABI, wasm) calls exactly
 //! these two. The law and the state derivative are also what the `continuous` simulation
 //! integrates jointly with the plant. Never allocates, never panics on finite input.
-use crate::auxiliary::{AuxState, AuxiliarySystem};
-use crate::bnftsmc::{Bnftsmc, LawInput};
-use crate::bsmc::Bsmc;
-use crate::discrete_observer::{CorrectionGains, DiscreteObserver, ObserverReport};
+use crate::auxiliary::AuxState;
+use crate::bnftsmc::LawInput;
+use crate::control_law::ControlLaw;
+use crate::control_output::ControlOutput;
+use crate::controller_config::ControllerConfig;
+use crate::controller_state::ControllerState;
+use crate::discrete_observer::{DiscreteObserver, ObserverReport};
 use crate::dynamics::Airship;
 use crate::error::{ConfigError, StepError};
 use crate::error_source::ErrorSource;
+use crate::guard::{check_bounded, check_finite, DIVERGENCE_BOUNDS};
 use crate::kinematics::Kinematics;
 use crate::observer::Observer;
-use crate::params::ModelParams;
-use crate::reference::{Reference, ReferencePoint, ReferenceSource};
-use crate::rk4::OdeState;
+use crate::reference::{Reference, ReferenceSource};
 use crate::sampled_observer::{Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
 use crate::saturation::Saturation;
-use crate::switching::Switching;
+use crate::step_policy::{substeps, valid_step};
 use crate::{all_finite, Vector6};
-use serde::{Deserialize, Serialize};
-
-/// Which control law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Law {
-    /// The paper's BNFTSMC with anti-windup (FMU law = 1).
-    #[default]
-    Bnftsmc,
-    /// The BSMC baseline (2).
-    Bsmc,
-}
-
-crate::coded_enum!(Law, "a control law", [Law::Bnftsmc => (1, "bnftsmc"), Law::Bsmc => (2, "bsmc")]);
-
-/// Every gain, limit and the nominal model of the controller. Defaults are the spec's
-/// (docs/control.md; paper Table 1). Names match the FMU variables and the scenario file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ControllerConfig {
-    /// Control law.
-    pub law: Law,
-    /// The observer of sampled runs (`continuous` measurement always integrates the paper's ESO).
-    pub observer: ObserverKind,
-    /// Discrete-observer bandwidth per channel [rad/s]; one number sets all six.
-    #[serde(deserialize_with = "one_or_six")]
-    pub omega_o: [f64; 6],
-    /// Declared measurement noise std per channel of y [m, rad] (docs/control.md, "Declared
-    /// measurement noise"): 0 = not declared (omega_o sets the gains); > 0: the discrete
-    /// observer's steady-state Kalman gains on that channel.
-    #[serde(deserialize_with = "one_or_six")]
-    pub measurement_noise: [f64; 6],
-    /// How fast the lumped disturbance D may change: the intensity q of its random-walk model
-    /// [m/s^2 per sqrt(s), rad/s^2 per sqrt(s)], used with a declared measurement noise.
-    #[serde(deserialize_with = "one_or_six")]
-    pub disturbance_rate: [f64; 6],
-    /// ESO scaling gain l.
-    pub l: f64,
-    /// ESO gain h (> l).
-    pub h: f64,
-    /// ESO a1.
-    pub a1: f64,
-    /// ESO a2.
-    pub a2: f64,
-    /// ESO a3.
-    pub a3: f64,
-    /// Surface exponent k1 (>= k2).
-    pub k1: f64,
-    /// Surface exponent k2 (1 < k2 < 2).
-    pub k2: f64,
-    /// r1 (diagonal).
-    pub r1: [f64; 6],
-    /// r2 (diagonal).
-    pub r2: [f64; 6],
-    /// c1 (diagonal).
-    pub c1: [f64; 6],
-    /// c2 (diagonal).
-    pub c2: [f64; 6],
-    /// rho_s (diagonal; the paper's rho).
-    pub rho_s: [f64; 6],
-    /// eta (diagonal).
-    pub eta: [f64; 6],
-    /// Switching function.
-    pub switching: Switching,
-    /// What e1 is formed from: the measurement (the paper's law) or the observer's estimate.
-    pub error_source: ErrorSource,
-    /// Boundary layer eps of sat/tanh switching.
-    pub boundary_layer: f64,
-    /// Upper actuator limits [N, N m].
-    pub u_max: [f64; 6],
-    /// Lower actuator limits [N, N m].
-    pub u_min: [f64; 6],
-    /// Longest RK4 substep of the controller state when one call advances a long interval \[s\].
-    pub max_step: f64,
-    /// The controller's own (nominal) model; equals the plant unless a mismatch is wanted.
-    /// Not part of the `[controller]` table: a scenario's `[model]` is the nominal model.
-    #[serde(skip)]
-    pub nominal: ModelParams,
-    /// Initial x2_hat.
-    pub x2_hat0: [f64; 6],
-    /// Initial D_hat.
-    pub d_hat0: [f64; 6],
-}
-
-impl Default for ControllerConfig {
-    fn default() -> Self {
-        let sat = Saturation::default();
-        Self {
-            law: Law::Bnftsmc,
-            observer: ObserverKind::Discrete,
-            omega_o: [20.0; 6],
-            measurement_noise: [0.0; 6],
-            disturbance_rate: DEFAULT_DISTURBANCE_RATE,
-            l: 10.0,
-            h: 50.0,
-            a1: 3.0,
-            a2: 3.0,
-            a3: 0.005,
-            k1: 1.2,
-            k2: 1.0885,
-            r1: [8.7, 8.7, 8.7, 0.03, 0.03, 0.03],
-            r2: [0.5, 0.5, 0.5, 0.8, 0.8, 0.8],
-            c1: [0.2; 6],
-            c2: [0.2; 6],
-            rho_s: [0.2; 6],
-            eta: [0.2; 6],
-            switching: Switching::Sign,
-            error_source: ErrorSource::Measurement,
-            boundary_layer: 0.05,
-            u_max: sat.u_max,
-            u_min: sat.u_min,
-            max_step: 1e-3,
-            nominal: ModelParams::strato80(),
-            x2_hat0: [0.0; 6],
-            d_hat0: [0.0; 6],
-        }
-    }
-}
-
-/// The default disturbance rate q (docs/control.md, "Declared measurement noise"): 0.04 on
-/// position, measured best across RTK, SBAS and GPS noise; on attitude the same ratio to the
-/// paper's disturbance amplitude (1e-3 rad/s^2 against 0.05 m/s^2): 8e-4.
-pub const DEFAULT_DISTURBANCE_RATE: [f64; 6] = [0.04, 0.04, 0.04, 8e-4, 8e-4, 8e-4];
-
-/// `omega_o = 20` or `omega_o = [20, 20, 20, 20, 20, 20]`.
-fn one_or_six<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 6], D::Error> {
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum OneOrSix {
-        One(f64),
-        Six([f64; 6]),
-    }
-    match OneOrSix::deserialize(d) {
-        Ok(OneOrSix::One(x)) => Ok([x; 6]),
-        Ok(OneOrSix::Six(v)) => Ok(v),
-        Err(_) => Err(serde::de::Error::custom("expected a number or an array of six numbers")),
-    }
-}
-
-impl ControllerConfig {
-    /// Checks every entry of the parameter table ([`crate::schema`]) and the nominal model.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        for p in crate::schema::controller_parameters() {
-            p.validate(self)?;
-        }
-        self.nominal.validate()
-    }
-
-    /// The law's gains (of a validated configuration).
-    fn gains(&self) -> Bnftsmc {
-        let v = Vector6::from_row_slice;
-        Bnftsmc {
-            aux: AuxiliarySystem { c1: v(&self.c1), c2: v(&self.c2) },
-            r1: v(&self.r1),
-            r2: v(&self.r2),
-            k1: self.k1,
-            k2: self.k2,
-            rho_s: v(&self.rho_s),
-            eta: v(&self.eta),
-            switching: self.switching,
-            boundary_layer: self.boundary_layer,
-        }
-    }
-
-    /// The actuator limits.
-    pub fn saturation(&self) -> Saturation {
-        Saturation { u_max: self.u_max, u_min: self.u_min }
-    }
-}
-
-/// The controller's state between samples: the a-priori observer estimate (for the paper's ESO,
-/// simply its integrated state), the auxiliary system, and per measurement group the time since
-/// its last correction (the discrete observer's gains at that group's next correction follow it).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct ControllerState {
-    /// Observer estimate of x1.
-    pub x1_hat: Vector6,
-    /// Observer estimate of x2 = x1_dot.
-    pub x2_hat: Vector6,
-    /// Observer estimate of the lumped disturbance D.
-    pub d_hat: Vector6,
-    /// Auxiliary state lambda1.
-    pub lambda1: Vector6,
-    /// Auxiliary state lambda2.
-    pub lambda2: Vector6,
-    /// Per group (position, attitude): the time predicted since that group's last correction
-    /// \[s\], the interval its next correction's gains follow; 0 before the first. With every
-    /// sample fresh, both are the last committed interval.
-    pub interval: [f64; 2],
-}
-
-impl OdeState for ControllerState {
-    #[inline]
-    fn add_scaled(&self, k: &Self, h: f64) -> Self {
-        Self {
-            x1_hat: self.x1_hat + k.x1_hat * h,
-            x2_hat: self.x2_hat + k.x2_hat * h,
-            d_hat: self.d_hat + k.d_hat * h,
-            lambda1: self.lambda1 + k.lambda1 * h,
-            lambda2: self.lambda2 + k.lambda2 * h,
-            interval: self.interval,
-        }
-    }
-}
-
-impl ControllerState {
-    fn is_finite(&self) -> bool {
-        all_finite(&self.x1_hat)
-            && all_finite(&self.x2_hat)
-            && all_finite(&self.d_hat)
-            && all_finite(&self.lambda1)
-            && all_finite(&self.lambda2)
-            && self.interval.iter().all(|i| i.is_finite() && *i >= 0.0)
-    }
-
-    fn estimate(&self) -> Estimate {
-        Estimate { x1: self.x1_hat, x2: self.x2_hat, d: self.d_hat }
-    }
-}
 
 /// A measurement farther than this from the position estimate, on any axis, restarts the
 /// controller from it \[m\] (docs/control.md, "Initial state and the first sample").
 pub const REACQUIRE_DISTANCE: f64 = 1e3;
-
-/// Bounds of a physically meaningful controller state (docs/control.md, "Divergence guard"):
-/// |x2_hat| and |D_hat| per channel, translation then rotation. An airship flies at tens of m/s
-/// and turns at a fraction of a rad/s; an estimate beyond these has diverged. The auxiliary state
-/// and the unsaturated command are only required to be finite: they grow with the demand the
-/// actuators cannot meet, which is legitimately enormous at times (a first sample 20 km off, the
-/// 230 m `haa230` airship asking for a million times its limits at the start).
-pub const DIVERGENCE_BOUNDS: [(&str, [f64; 2]); 2] = [("x2_hat", [1e3, 1e2]), ("D_hat", [1e4, 1e3])];
-
-/// Checks `v` against the bound of `quantity` (translation channels 0-2, rotation 3-5).
-pub fn check_bounded(quantity: &'static str, v: &Vector6, bound: [f64; 2]) -> Result<(), StepError> {
-    for (i, &x) in v.iter().enumerate() {
-        let b = bound[i / 3];
-        if !(x.abs() <= b) {
-            return Err(StepError::Diverged { quantity, channel: i, value: x, bound: b });
-        }
-    }
-    Ok(())
-}
-
-fn check_finite(quantity: &'static str, v: &Vector6) -> Result<(), StepError> {
-    check_bounded(quantity, v, [f64::INFINITY; 2])
-}
-
-/// What the controller produced at one sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControlOutput {
-    /// Sample time t_k.
-    pub t: f64,
-    /// The measurement y_k it used.
-    pub y: Vector6,
-    /// sat(u_k): what reaches the actuators.
-    pub u: Vector6,
-    /// The unsaturated u_k.
-    pub u_raw: Vector6,
-    /// e1 = y - x1_d (yaw wrapped).
-    pub e1: Vector6,
-    /// e2_hat = x2_hat - x1_d_dot.
-    pub e2_hat: Vector6,
-    /// The sliding variable s.
-    pub s: Vector6,
-    /// The reference at t_k.
-    pub reference: ReferencePoint,
-    /// The velocity estimate the law used (after the discrete observer's correction).
-    pub x2_hat: Vector6,
-    /// The disturbance estimate the law used.
-    pub d_hat: Vector6,
-    /// The measurement was farther than [`REACQUIRE_DISTANCE`] from the estimate, and the
-    /// controller restarted from it (boundaries log this).
-    pub restarted: bool,
-    /// Which groups of y were new measurements (a stale group's y was not used: the a-priori
-    /// estimate stood in for it).
-    pub fresh: Freshness,
-}
 
 /// The sample in progress: its output and what its commit needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -321,47 +50,20 @@ struct Pending {
     interval: [f64; 2],
 }
 
-/// Per group, the discrete observer's gains for the last interval it was corrected after:
-/// computed once per interval length, not per sample (six `exp`, or the Riccati solution of a
-/// declared noise). A memo of a pure function of the configuration and the interval, filled at
-/// the sample that first needs an interval: two controllers that differ only in it behave alike,
-/// so it takes no part in equality (a refused step that filled it still "changed nothing").
-#[derive(Debug, Clone, Default)]
-struct GainCache([Option<(f64, CorrectionGains)>; 2]);
-
-impl PartialEq for GainCache {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
-impl GainCache {
-    /// The gains of group g for `interval`, computed into the memo when it holds another.
-    fn get(&mut self, g: usize, interval: f64, observer: &DiscreteObserver) -> &CorrectionGains {
-        let slot = &mut self.0[g];
-        if !matches!(slot, Some((i, _)) if *i == interval) {
-            *slot = None;
-        }
-        &slot.get_or_insert_with(|| (interval, observer.gains(interval))).1
-    }
-}
-
 /// The sampled-data tracking controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackingController {
     config: ControllerConfig,
     model: Airship,
     eso: Observer,
+    /// The discrete observer, with its gain memo.
     discrete: DiscreteObserver,
-    bnftsmc: Bnftsmc,
-    bsmc: Bsmc,
+    law: ControlLaw,
     saturation: Saturation,
     reference: ReferenceSource,
     state: ControllerState,
     initialized: bool,
     pending: Option<Pending>,
-    /// The discrete observer's gains per group and interval.
-    gains: GainCache,
 }
 
 impl TrackingController {
@@ -373,26 +75,17 @@ impl TrackingController {
     /// Validates the configuration; follows `reference`.
     pub fn with_reference(config: &ControllerConfig, reference: ReferenceSource) -> Result<Self, ConfigError> {
         config.validate()?;
-        let bnftsmc = config.gains();
         let mut c = Self {
             config: *config,
             model: Airship::new(config.nominal)?,
-            eso: Observer::new(config.l, config.h, config.a1, config.a2, config.a3)?,
-            discrete: DiscreteObserver::of(config)?,
-            bsmc: Bsmc {
-                c1: bnftsmc.aux.c1,
-                rho_s: bnftsmc.rho_s,
-                eta: bnftsmc.eta,
-                switching: bnftsmc.switching,
-                boundary_layer: bnftsmc.boundary_layer,
-            },
-            bnftsmc,
+            eso: Observer::of(config),
+            discrete: DiscreteObserver::of(config),
+            law: ControlLaw::of(config),
             saturation: config.saturation(),
             reference,
             state: ControllerState::default(),
             initialized: false,
             pending: None,
-            gains: GainCache::default(),
         };
         c.reset();
         Ok(c)
@@ -561,28 +254,7 @@ impl TrackingController {
         }
         let kin = Kinematics::of_x1(&y_used)?;
         let post = match self.config.observer {
-            ObserverKind::Discrete => {
-                // No interval yet (the first sample, where x1_hat- = y): nothing to correct.
-                let due = |g: usize| fresh.group(g) && base.interval[g] > 0.0;
-                if due(0) && due(1) && base.interval[0] == base.interval[1] {
-                    // Both groups fresh after the same interval (every sample, without multi-rate
-                    // sensors): one set of gains for all six channels.
-                    DiscreteObserver::correct_with(self.gains.get(0, base.interval[0], &self.discrete), &prior, y)
-                } else {
-                    let mut post = prior;
-                    for g in (0..2).filter(|&g| due(g)) {
-                        let full = DiscreteObserver::correct_with(
-                            self.gains.get(g, base.interval[g], &self.discrete),
-                            &prior,
-                            y,
-                        );
-                        for i in 3 * g..3 * g + 3 {
-                            (post.x1[i], post.x2[i], post.d[i]) = (full.x1[i], full.x2[i], full.d[i]);
-                        }
-                    }
-                    post
-                }
-            }
+            ObserverKind::Discrete => self.discrete.correct_fresh(&prior, y, fresh, base.interval),
             // The paper's ESO corrects inside its derivative, over the interval.
             ObserverKind::Eso => self.eso.correct(&prior, y, base.interval[0]),
         };
@@ -602,10 +274,7 @@ impl TrackingController {
             lambda1: base.lambda1,
             lambda2: base.lambda2,
         };
-        let law = match self.config.law {
-            Law::Bnftsmc => self.bnftsmc.law(&input),
-            Law::Bsmc => self.bsmc.law(&input),
-        };
+        let law = self.law.law(&input);
         let u_raw = self.model.input_gain_inv(&kin, &law.accel);
         check_finite("u", &u_raw)?;
         let out = ControlOutput {
@@ -645,15 +314,8 @@ impl TrackingController {
             fresh: p.out.fresh,
         };
         let est = self.sampled_observer().predict(&p.post, &held, h, n);
-        let lambda = p.lambda;
-        let aux = match self.config.law {
-            Law::Bnftsmc => {
-                let b_du = self.model.input_gain(&p.kin, &(p.out.u - p.out.u_raw));
-                self.bnftsmc.aux.advance(&lambda, &b_du, h, n)
-            }
-            // BSMC has no auxiliary system: lambda stays at zero.
-            Law::Bsmc => lambda,
-        };
+        let b_du = || self.model.input_gain(&p.kin, &(p.out.u - p.out.u_raw));
+        let aux = self.law.advance_auxiliary(&p.lambda, b_du, h, n);
         check_finite("x1_hat", &est.x1)?;
         for ((name, bound), v) in DIVERGENCE_BOUNDS.iter().zip([&est.x2, &est.d]) {
             check_bounded(name, v, *bound)?;
@@ -707,13 +369,9 @@ impl TrackingController {
         let drift = self.model.drift(kin, &state.x2_hat);
         let e0 = Observer::output_error(y, &state.x1_hat);
         let (x1_hat, x2_hat, d_hat) = self.eso.derivative(&e0, &state.x2_hat, &state.d_hat, &drift, &b_usat);
-        let (lambda1, lambda2) = match self.config.law {
-            Law::Bnftsmc => {
-                let b_du = self.model.input_gain(kin, &(out.u - out.u_raw));
-                self.bnftsmc.aux.derivative(&state.lambda1, &state.lambda2, &b_du)
-            }
-            Law::Bsmc => (Vector6::zeros(), Vector6::zeros()),
-        };
+        let lambda = AuxState { lambda1: state.lambda1, lambda2: state.lambda2 };
+        let b_du = || self.model.input_gain(kin, &(out.u - out.u_raw));
+        let (lambda1, lambda2) = self.law.auxiliary_derivative(&lambda, b_du);
         ControllerState { x1_hat, x2_hat, d_hat, lambda1, lambda2, interval: [0.0; 2] }
     }
 }
@@ -728,35 +386,11 @@ fn check_inputs(t: f64, y: &Vector6) -> Result<(), StepError> {
     Ok(())
 }
 
-/// The most RK4 substeps one sample may take: a longer interval is refused as an invalid step,
-/// so that no call can run for minutes (1e6 substeps cost about a second).
-pub const MAX_SUBSTEPS: u32 = 1_000_000;
-
-/// True when h is a step the integrators take: > 0, finite, and at most [`MAX_SUBSTEPS`]
-/// substeps of `max_step`.
-pub fn valid_step(h: f64, max_step: f64) -> bool {
-    h > 0.0 && h.is_finite() && h / max_step <= MAX_SUBSTEPS as f64
-}
-
-/// Number of equal substeps of at most `max_step` covering h (a relative 1e-9 of slack so that a
-/// communication step that is max_step up to rounding takes one substep).
-pub fn substeps(h: f64, max_step: f64) -> u32 {
-    if !(max_step > 0.0) || !(h > 0.0) {
-        return 1;
-    }
-    let n = libm::ceil(h / max_step * (1.0 - 1e-9));
-    if n < 1.0 {
-        1
-    } else if n > 1e9 {
-        1_000_000_000
-    } else {
-        n as u32
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::step_policy::MAX_SUBSTEPS;
+    use crate::switching::Switching;
 
     fn y0() -> Vector6 {
         crate::InitialState::default().state().x1
@@ -897,14 +531,5 @@ mod tests {
         assert!(matches!(c.step(1e-2, &y0(), 1e300), Err(StepError::InvalidStep { .. })));
         assert!(matches!(c.step(1e-2, &y0(), 1e-3 * (MAX_SUBSTEPS as f64 + 1.0)), Err(StepError::InvalidStep { .. })));
         assert_eq!(c, before);
-        assert!(valid_step(1e-3 * MAX_SUBSTEPS as f64, 1e-3));
-    }
-
-    #[test]
-    fn substeps_cover_the_interval() {
-        assert_eq!(substeps(1e-3, 1e-3), 1);
-        assert_eq!(substeps(0.1 * 0.01, 1e-3), 1);
-        assert_eq!(substeps(1e-2, 1e-3), 10);
-        assert_eq!(substeps(2.5e-3, 1e-3), 3);
     }
 }

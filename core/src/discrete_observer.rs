@@ -17,9 +17,9 @@
 //! A channel with a declared measurement noise std sigma > 0 uses instead the steady-state
 //! Kalman gains of the same model ([`crate::kalman`]; docs/control.md, "Declared measurement
 //! noise"), with its disturbance rate q as the process noise.
-use crate::error::ConfigError;
+use crate::controller_config::ControllerConfig;
 use crate::kalman::{self, Pole};
-use crate::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
+use crate::sampled_observer::{Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
 use crate::{Vector3, Vector6};
 
 /// The slowest sample time the discrete observer is meant for \[s\] (docs/control.md).
@@ -32,6 +32,22 @@ pub struct DiscreteObserver {
     omega_o: Vector6,
     noise: Vector6,
     rate: Vector6,
+    /// The gains per measurement group and interval.
+    cache: GainCache,
+}
+
+/// Per group, the gains for the last interval it was corrected after: computed once per
+/// interval length, not per sample (six `exp`, or the Riccati solution of a declared noise). A
+/// memo of a pure function of the observer and the interval, filled at the sample that first
+/// needs an interval: two observers that differ only in it behave alike, so it takes no part in
+/// equality (a refused step that filled it still "changed nothing").
+#[derive(Debug, Clone, Copy, Default)]
+struct GainCache([Option<(f64, CorrectionGains)>; 2]);
+
+impl PartialEq for GainCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// Correction gains of one sample interval T (per channel).
@@ -46,20 +62,21 @@ pub struct CorrectionGains {
 }
 
 impl DiscreteObserver {
-    /// Validates omega_o > 0 (finite) on every channel; no measurement noise declared.
-    pub fn new(omega_o: &[f64; 6]) -> Result<Self, ConfigError> {
-        let c = crate::controller::ControllerConfig { omega_o: *omega_o, ..Default::default() };
-        Self::of(&c)
+    /// The observer of validated bandwidths omega_o > 0 (finite); no measurement noise declared.
+    pub fn new(omega_o: &[f64; 6]) -> Self {
+        Self::of(&ControllerConfig { omega_o: *omega_o, ..Default::default() })
     }
 
-    /// The observer of a configuration: omega_o, measurement_noise and disturbance_rate,
-    /// validated with the ranges of the parameter table.
-    pub fn of(c: &crate::controller::ControllerConfig) -> Result<Self, ConfigError> {
-        for key in ["omega_o", "measurement_noise", "disturbance_rate"] {
-            crate::schema::find(&crate::schema::CONTROLLER, key).map_or(Ok(()), |p| p.validate(c))?;
-        }
+    /// The observer of a validated configuration: its omega_o, measurement_noise and
+    /// disturbance_rate (the ranges `ControllerConfig::validate` checks).
+    pub fn of(c: &ControllerConfig) -> Self {
         let v = Vector6::from_row_slice;
-        Ok(Self { omega_o: v(&c.omega_o), noise: v(&c.measurement_noise), rate: v(&c.disturbance_rate) })
+        Self {
+            omega_o: v(&c.omega_o),
+            noise: v(&c.measurement_noise),
+            rate: v(&c.disturbance_rate),
+            cache: GainCache::default(),
+        }
     }
 
     /// The bandwidths [rad/s] (used on the channels without declared noise).
@@ -102,6 +119,39 @@ impl DiscreteObserver {
             kalman::eigenvalues(&kalman::error_transition(t, &Vector3::new(gains.l1[i], gains.l2[i], gains.l3[i])))
         });
         ObserverReport { sample_time: t, declared: core::array::from_fn(|i| self.noise[i] > 0.0), gains, poles }
+    }
+
+    /// The gains of group g (0 position, 1 attitude) for `interval`, from the memo, computed
+    /// into it when it holds another interval.
+    fn cached_gains(&mut self, g: usize, interval: f64) -> CorrectionGains {
+        if let Some((i, gains)) = self.cache.0[g] {
+            if i == interval {
+                return gains;
+            }
+        }
+        let gains = self.gains(interval);
+        self.cache.0[g] = Some((interval, gains));
+        gains
+    }
+
+    /// The correction of a sample where the `fresh` groups of y are new measurements, each after
+    /// its own interval since its last correction (`interval`, 0 before the first: nothing to
+    /// correct). A stale group keeps its a-priori estimate.
+    pub fn correct_fresh(&mut self, prior: &Estimate, y: &Vector6, fresh: Freshness, interval: [f64; 2]) -> Estimate {
+        let due = |g: usize| fresh.group(g) && interval[g] > 0.0;
+        if due(0) && due(1) && interval[0] == interval[1] {
+            // Both groups fresh after the same interval (every sample, without multi-rate
+            // sensors): one set of gains for all six channels.
+            return Self::correct_with(&self.cached_gains(0, interval[0]), prior, y);
+        }
+        let mut post = *prior;
+        for g in (0..2).filter(|&g| due(g)) {
+            let full = Self::correct_with(&self.cached_gains(g, interval[g]), prior, y);
+            for i in 3 * g..3 * g + 3 {
+                (post.x1[i], post.x2[i], post.d[i]) = (full.x1[i], full.x2[i], full.d[i]);
+            }
+        }
+        post
     }
 
     /// The correction with gains already computed for the interval.
@@ -164,7 +214,7 @@ mod tests {
     use super::*;
 
     fn observer(w: f64) -> DiscreteObserver {
-        DiscreteObserver::new(&[w; 6]).unwrap()
+        DiscreteObserver::new(&[w; 6])
     }
 
     /// A sampled double integrator with constant D, observed from x1 only; the observer sees the
@@ -198,12 +248,9 @@ mod tests {
         // Riccati solution overflows), so a correction never makes the state non-finite.
         for sigma in [1e-300, 1e-12, 0.02, 2.5, 1e12, 1e300] {
             for q in [1e-300, 1e-12, 0.04, 1e12, 1e300] {
-                let c = crate::controller::ControllerConfig {
-                    measurement_noise: [sigma; 6],
-                    disturbance_rate: [q; 6],
-                    ..Default::default()
-                };
-                let o = DiscreteObserver::of(&c).unwrap();
+                let c =
+                    ControllerConfig { measurement_noise: [sigma; 6], disturbance_rate: [q; 6], ..Default::default() };
+                let o = DiscreteObserver::of(&c);
                 for t in [1e-9, 1e-3, 0.01, 1.0, 1e3] {
                     let g = o.gains(t);
                     assert!(
@@ -220,7 +267,8 @@ mod tests {
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             let mut w = [20.0; 6];
             w[3] = bad;
-            let e = DiscreteObserver::new(&w).unwrap_err();
+            // The observer takes validated bandwidths: the configuration refuses these.
+            let e = ControllerConfig { omega_o: w, ..Default::default() }.validate().unwrap_err();
             assert_eq!((e.field, e.index), ("omega_o", Some(3)));
         }
     }

@@ -4,8 +4,7 @@ use crate::error::StepError;
 use crate::{Matrix3, Vector3, Vector6};
 use libm::sincos;
 
-/// R2 is refused when |cos theta| is below this (theta within about 1 mrad of +-90 deg).
-pub const SINGULAR_MARGIN: f64 = 1e-3;
+pub use crate::limits::SINGULAR_MARGIN;
 
 /// R, R^-1 and the trigonometry of one attitude, computed once and reused.
 #[derive(Debug, Clone, Copy, PartialEq)]

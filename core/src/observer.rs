@@ -9,7 +9,7 @@
 //!
 //! The yaw component of e0 is wrapped to [-pi, pi) (the identity for |e0| < pi), so a yaw
 //! measurement wrapped by the sensor does not kick the observer by 2 pi.
-use crate::error::ConfigError;
+use crate::controller_config::ControllerConfig;
 use crate::rk4::rk4_from;
 use crate::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
 use crate::Vector6;
@@ -30,15 +30,16 @@ pub struct Observer {
 pub const MAX_SAMPLED_BANDWIDTH_STEP: f64 = 0.1;
 
 impl Observer {
-    /// Validates the gains (A Hurwitz: a1, a2, a3 > 0 and a1 a2 > a3; h > l > 0) with the
-    /// ranges of the parameter table.
-    pub fn new(l: f64, h: f64, a1: f64, a2: f64, a3: f64) -> Result<Self, ConfigError> {
-        let c = crate::controller::ControllerConfig { l, h, a1, a2, a3, ..Default::default() };
-        for key in ["l", "h", "a1", "a2", "a3"] {
-            crate::schema::find(&crate::schema::CONTROLLER, key).map_or(Ok(()), |p| p.validate(&c))?;
-        }
+    /// The observer of validated gains (A Hurwitz: a1, a2, a3 > 0 and a1 a2 > a3; h > l > 0:
+    /// the ranges `ControllerConfig::validate` checks).
+    pub fn new(l: f64, h: f64, a1: f64, a2: f64, a3: f64) -> Self {
         let hl = h * l;
-        Ok(Self { beta1: a1 * hl, beta2: a2 * hl * hl, beta3: a3 * hl * hl * hl, bandwidth: hl })
+        Self { beta1: a1 * hl, beta2: a2 * hl * hl, beta3: a3 * hl * hl * hl, bandwidth: hl }
+    }
+
+    /// The observer of a validated configuration (its l, h, a1, a2, a3).
+    pub fn of(c: &ControllerConfig) -> Self {
+        Self::new(c.l, c.h, c.a1, c.a2, c.a3)
     }
 
     /// The observer bandwidth h l [rad/s].
@@ -131,7 +132,7 @@ mod tests {
     #[test]
     fn default_gains_give_the_spec_betas_and_poles() {
         // docs/control.md: h l = 500, poles h l eig(A).
-        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005).unwrap();
+        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005);
         assert_eq!((o.beta1, o.beta2, o.beta3), (1500.0, 750000.0, 625000.0));
         assert!((o.max_sample_time() - 2e-4).abs() < 1e-18);
         assert!(o.sample_time_too_long(1e-3) && !o.sample_time_too_long(1e-4));
@@ -139,16 +140,18 @@ mod tests {
 
     #[test]
     fn non_hurwitz_gains_are_refused() {
-        assert_eq!(Observer::new(10.0, 5.0, 3.0, 3.0, 0.005).unwrap_err().field, "h");
-        assert_eq!(Observer::new(10.0, 50.0, 1.0, 1.0, 2.0).unwrap_err().field, "a3");
-        assert_eq!(Observer::new(10.0, 50.0, -1.0, 1.0, 0.1).unwrap_err().field, "a1");
+        // The observer takes validated gains: the configuration refuses a non-Hurwitz A.
+        let bad = |c: ControllerConfig| c.validate().unwrap_err().field;
+        assert_eq!(bad(ControllerConfig { h: 5.0, ..Default::default() }), "h");
+        assert_eq!(bad(ControllerConfig { a1: 1.0, a2: 1.0, a3: 2.0, ..Default::default() }), "a3");
+        assert_eq!(bad(ControllerConfig { a1: -1.0, a2: 1.0, a3: 0.1, ..Default::default() }), "a1");
     }
 
     #[test]
     fn estimates_a_constant_disturbance() {
         // A double integrator driven by a constant D: the linear ESO error system is Hurwitz with a
         // constant input, so D_hat -> D and x2_hat -> x2 (F = 0, B = 0 here to isolate the observer).
-        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005).unwrap();
+        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005);
         let d = Vector6::new(0.1, -0.2, 0.3, 1e-3, -2e-3, 5e-4);
         let (mut x1, mut x2) = (Vector6::zeros(), Vector6::repeat(1.0));
         let (mut x1h, mut x2h, mut dh) = (x1, Vector6::zeros(), Vector6::zeros());

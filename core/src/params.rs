@@ -1,6 +1,5 @@
 //! Physical parameters of the airship and the presets `strato80` and `haa230` (docs/model.md,
 //! "Parameter presets"). Names are those of the FMU variable table and the scenario file.
-use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};
 
 /// Lamb's added-mass factors of a fineness-4 prolate spheroid (docs/model.md, S).
@@ -251,21 +250,6 @@ impl ModelParams {
             "Cnr" => &mut self.cnr,
             _ => return None,
         })
-    }
-
-    /// Checks every parameter against its range in the parameter table ([`crate::schema::MODEL`]),
-    /// then that the full mass matrix is positive definite; the error names the field, its value
-    /// and the allowed range.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        for p in &crate::schema::MODEL {
-            p.validate(self)?;
-        }
-        // The full 6x6 mass matrix must be positive definite (a CG offset can break it).
-        let mass = crate::dynamics::mass_matrix(self);
-        if mass.cholesky().is_none() {
-            return Err(ConfigError::new("z_g", self.z_g, "a CG offset that keeps the mass matrix positive definite"));
-        }
-        Ok(())
     }
 }
 

@@ -33,7 +33,7 @@ impl PlantState {
     /// `StepError::Diverged` when a body velocity is non-finite or beyond
     /// [`PLANT_VELOCITY_BOUNDS`].
     pub fn check_bounds(&self) -> Result<(), StepError> {
-        crate::controller::check_bounded("plant nu", &self.nu, PLANT_VELOCITY_BOUNDS)
+        crate::guard::check_bounded("plant nu", &self.nu, PLANT_VELOCITY_BOUNDS)
     }
 
     /// Every component finite.
@@ -211,10 +211,10 @@ impl Plant {
 
     /// `substeps(h, max_step)` equal RK4 steps over [t, t + h) (the plant FMU's doStep).
     pub fn advance(&self, t: f64, x: &PlantState, u: &Vector6, h: f64, max_step: f64) -> Result<PlantState, StepError> {
-        if !crate::controller::valid_step(h, max_step) {
+        if !crate::step_policy::valid_step(h, max_step) {
             return Err(StepError::InvalidStep { dt: h });
         }
-        let n = crate::controller::substeps(h, max_step);
+        let n = crate::step_policy::substeps(h, max_step);
         let hs = h / n as f64;
         let mut s = *x;
         if self.wind.turbulence().is_some() {

@@ -3,7 +3,7 @@
 //! reference, the disturbance, measurement noise and every controller setting. Defaults are the
 //! paper's scenario; the serde form is the scenario file (TOML for the CLI, JSON for wasm).
 use crate::atmosphere::Atmosphere;
-use crate::controller::ControllerConfig;
+use crate::controller_config::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::error::ConfigError;
 use crate::noise::MeasurementNoise;

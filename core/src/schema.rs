@@ -5,7 +5,7 @@
 //! the C header's comments and the bindings all read these tables (docs/control.md, "Defaults and
 //! allowed ranges"; docs/model.md, "Validity of the parameters").
 use crate::atmosphere::Atmosphere;
-use crate::controller::{ControllerConfig, Law};
+use crate::controller_config::{ControllerConfig, Law};
 use crate::error::ConfigError;
 use crate::error_source::ErrorSource;
 use crate::params::ModelParams;

@@ -5,7 +5,9 @@
 //! over [t_k, t_k + dt). `continuous`: one RK4 step of the joint state (plant, observer, auxiliary
 //! system) with the observer seeing the plant's x1 at each stage. `sampled`: the controller takes
 //! its own RK4 step with y_k held, the plant takes its own.
-use crate::controller::{ControlOutput, ControllerState, TrackingController};
+use crate::control_output::ControlOutput;
+use crate::controller::TrackingController;
+use crate::controller_state::ControllerState;
 use crate::error::{ConfigError, StepError};
 use crate::kinematics::Kinematics;
 use crate::metrics::{Metrics, MetricsAccumulator};

@@ -184,42 +184,6 @@ impl WindConfig {
             Vector3::from(self.mean).norm()
         }
     }
-
-    /// Every key against its range in [`crate::schema::WIND`], then the profile and the keys that
-    /// depend on each other; the error is in section `wind`.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        self.validate_unlocated().map_err(|e| e.in_section("wind"))
-    }
-
-    fn validate_unlocated(&self) -> Result<(), ConfigError> {
-        for p in &crate::schema::WIND {
-            p.validate(self)?;
-        }
-        let pts = self.profile.as_slice();
-        for (i, pt) in pts.iter().enumerate() {
-            if let Some(v) = pt.iter().find(|v| !v.is_finite()) {
-                return Err(ConfigError::at("profile", i, *v, "finite [altitude, north, east] points"));
-            }
-            if i > 0 && !(pt[0] > pts[i - 1][0]) {
-                return Err(ConfigError::at("profile", i, pt[0], "altitudes increasing from point to point"));
-            }
-        }
-        if self.turbulence_sigma > 0.0 && self.turbulence_probability > 0.0 {
-            return Err(ConfigError::new(
-                "turbulence_sigma",
-                self.turbulence_sigma,
-                "0 when turbulence_probability is given (give the intensity one way)",
-            ));
-        }
-        if self.sigma() > 0.0 && !(self.airspeed() > 0.0) {
-            return Err(ConfigError::new(
-                "turbulence_airspeed",
-                self.turbulence_airspeed,
-                "> 0 m/s, or a mean wind (0 = its speed): the frozen field is crossed at the airspeed",
-            ));
-        }
-        Ok(())
-    }
 }
 
 /// The 1-cosine gust: w = A (1 - cos(2 pi (t - t0) / d)) / 2 for t0 <= t <= t0 + d, else 0.
