@@ -5,10 +5,27 @@
 //! (`ControllerConfig::validate`) sits with that table.
 use crate::error_source::ErrorSource;
 use crate::params::ModelParams;
-use crate::sampled_observer::ObserverKind;
 use crate::saturation::Saturation;
 use crate::switching::Switching;
 use serde::{Deserialize, Serialize};
+
+/// Which observer a sampled controller runs (`controller.observer`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObserverKind {
+    /// The paper's continuous-time ESO integrated over each held sample (code 1). Biased unless
+    /// h l T <= 0.1.
+    Eso,
+    /// The discrete-time ESO (code 2, the default of every sampled controller).
+    #[default]
+    Discrete,
+}
+
+crate::coded_enum!(
+    ObserverKind,
+    "an observer",
+    [ObserverKind::Eso => (1, "eso"), ObserverKind::Discrete => (2, "discrete")]
+);
 
 /// Which control law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -26,8 +26,7 @@ pub struct Observer {
     bandwidth: f64,
 }
 
-/// Largest h l dt for which the sampled observer stays close to the continuous one (docs/scenario.md).
-pub const MAX_SAMPLED_BANDWIDTH_STEP: f64 = 0.1;
+pub use crate::sampled_observer::MAX_SAMPLED_BANDWIDTH_STEP;
 
 impl Observer {
     /// The observer of validated gains (A Hurwitz: a1, a2, a3 > 0 and a1 a2 > a3; h > l > 0:

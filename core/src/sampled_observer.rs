@@ -8,25 +8,12 @@ use crate::kinematics::Kinematics;
 use crate::rk4::OdeState;
 use crate::Vector6;
 use core::fmt;
-use serde::{Deserialize, Serialize};
 
-/// Which observer a sampled controller runs (`controller.observer`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ObserverKind {
-    /// The paper's continuous-time ESO integrated over each held sample (code 1). Biased unless
-    /// h l T <= 0.1.
-    Eso,
-    /// The discrete-time ESO (code 2, the default of every sampled controller).
-    #[default]
-    Discrete,
-}
+pub use crate::controller_config::ObserverKind;
 
-crate::coded_enum!(
-    ObserverKind,
-    "an observer",
-    [ObserverKind::Eso => (1, "eso"), ObserverKind::Discrete => (2, "discrete")]
-);
+/// Largest h l dt for which the sampled paper's ESO stays close to the continuous one
+/// (docs/scenario.md).
+pub const MAX_SAMPLED_BANDWIDTH_STEP: f64 = 0.1;
 
 /// Observer estimates at one instant: x1_hat, x2_hat, D_hat.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -145,7 +132,7 @@ impl fmt::Display for SamplingAdvice {
                  (h*l = {} rad/s): sample faster, lower h or l, or use observer = discrete",
                 self.sample_time,
                 self.bandwidth * self.sample_time,
-                crate::observer::MAX_SAMPLED_BANDWIDTH_STEP,
+                MAX_SAMPLED_BANDWIDTH_STEP,
                 self.max_sample_time,
                 self.bandwidth
             ),
