@@ -94,7 +94,7 @@ impl fmt::Display for StepError {
             StepError::SingularAttitude { theta } => write!(
                 f,
                 "singular attitude: theta = {theta} rad is within {} rad of +-90 deg, where R2 is not invertible",
-                crate::limits::SINGULAR_MARGIN
+                crate::numerics::limits::SINGULAR_MARGIN
             ),
             StepError::NonFiniteState => write!(f, "the step produced a non-finite state (diverged)"),
             StepError::Diverged { quantity, channel, value, bound } => {
@@ -110,7 +110,7 @@ impl fmt::Display for StepError {
             StepError::InvalidStep { dt } => write!(
                 f,
                 "invalid step {dt} s: allowed dt > 0, finite, and at most {} substeps of max_step",
-                crate::limits::MAX_SUBSTEPS
+                crate::numerics::limits::MAX_SUBSTEPS
             ),
         }
     }

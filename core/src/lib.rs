@@ -3,16 +3,21 @@
 //! The observer-based robust finite-time tracking controller of *Observer-Based Robust
 //! Finite-Time Trajectory Tracking Control for a Stratospheric Satellite Subject to External
 //! Disturbance and Actuator Saturation*, as corrected and completed in `docs/model.md`,
-//! `docs/control.md` and `docs/scenario.md` (the equations as implemented):
+//! `docs/control.md` and `docs/scenario.md` (the equations as implemented). The modules are
+//! layers (docs/ARCHITECTURE.md); each imports only the ones below it:
 //!
-//! * the 6-DOF airship model ([`params`], [`kinematics`], [`dynamics`], [`plant`]; docs/model.md)
-//!   in still air or in a wind field ([`wind`], [`turbulence`]) and a standard atmosphere ([`atmosphere`]),
-//! * the paper's extended state observer ([`observer`]) and the discrete-time ESO of sampled
-//!   controllers ([`discrete_observer`]), behind one interface ([`sampled_observer`]),
-//! * BNFTSMC with its anti-windup auxiliary system ([`bnftsmc`], [`auxiliary`]; eqs. 37-50),
-//! * the BSMC baseline ([`bsmc`]), saturation ([`saturation`]) and switching ([`switching`]),
-//! * the sampled-data [`controller::TrackingController`] every boundary crate wraps,
-//! * the paper's reference, disturbance, closed-loop [`simulation`] and [`metrics`] (docs/scenario.md).
+//! * [`numerics`] (RK4, the step policy, the divergence guard) and [`error`] at the bottom,
+//! * [`config`]: the controller's settings and the parameter tables every boundary reads,
+//! * [`model`]: the 6-DOF airship (docs/model.md) in still air or in a wind field and a standard
+//!   atmosphere, and the paper's disturbance,
+//! * [`estimation`]: the paper's extended state observer and the discrete-time ESO of sampled
+//!   controllers behind one interface,
+//! * [`law`]: BNFTSMC with its anti-windup auxiliary system (eqs. 37-50), the BSMC baseline,
+//!   saturation and switching,
+//! * [`mod@reference`]: the paper's helix and the reference sources,
+//! * [`control`]: the sampled-data [`TrackingController`] every boundary crate wraps,
+//! * [`sensing`] and [`simulation`]: the sensors, the scenario, the closed loop and the
+//!   [`Metrics`] (docs/scenario.md).
 //!
 //! `no_std` (with the default `std` feature off) and allocation-free in every step. All
 //! transcendental math goes through `libm` so that native, FMU, C and wasm runs are bit-for-bit
@@ -58,42 +63,35 @@ macro_rules! coded_enum {
 }
 pub(crate) use coded_enum;
 
-pub mod atmosphere;
-pub mod auxiliary;
-pub mod bnftsmc;
-pub mod bsmc;
-pub mod control_law;
-pub mod control_output;
-pub mod controller;
-pub mod controller_config;
-pub mod controller_state;
-pub mod discrete_observer;
-pub mod disturbance;
-pub mod dynamics;
+pub mod config;
+pub mod control;
 pub mod error;
-pub mod error_source;
-pub mod guard;
-pub mod kalman;
-pub mod kinematics;
-pub mod limits;
-pub mod metrics;
-pub mod noise;
-pub mod observer;
-pub mod params;
-pub mod plant;
+pub mod estimation;
+pub mod law;
+pub mod model;
+pub mod numerics;
 pub mod reference;
-pub mod rk4;
-pub mod sampled_observer;
-pub mod saturation;
-pub mod scenario;
-pub mod schema;
-pub mod sensors;
+pub mod sensing;
 pub mod simulation;
-pub mod step_policy;
-pub mod switching;
-pub mod turbulence;
-mod validation;
-pub mod wind;
+
+// The flat module paths of earlier releases (`strato_core::schema`, `crate::plant`, ...), kept so
+// that code written against them compiles unchanged.
+#[doc(hidden)]
+pub use config::{controller as controller_config, schema};
+#[doc(hidden)]
+pub use control::controller;
+#[doc(hidden)]
+pub use estimation::{discrete_observer, eso as observer, kalman, sampled_observer};
+#[doc(hidden)]
+pub use law::{auxiliary, bnftsmc, bsmc, control_law, error_source, saturation, switching};
+#[doc(hidden)]
+pub use model::{atmosphere, disturbance, dynamics, kinematics, params, plant, turbulence, wind};
+#[doc(hidden)]
+pub use numerics::{guard, rk4, step_policy};
+#[doc(hidden)]
+pub use sensing::{noise, sensors};
+#[doc(hidden)]
+pub use simulation::{metrics, scenario};
 
 /// Six-vector of f64: x1 = (zeta, gamma), x2, nu, u, ...
 pub type Vector6 = nalgebra::Vector6<f64>;
@@ -104,29 +102,29 @@ pub type Vector3 = nalgebra::Vector3<f64>;
 /// 3x3 matrix of f64.
 pub type Matrix3 = nalgebra::Matrix3<f64>;
 
-pub use atmosphere::Atmosphere;
-pub use control_law::ControlLaw;
-pub use control_output::ControlOutput;
-pub use controller::TrackingController;
-pub use controller_config::{ControllerConfig, Law};
-pub use controller_state::ControllerState;
-pub use discrete_observer::{DiscreteObserver, ObserverReport};
-pub use disturbance::Disturbance;
-pub use dynamics::Airship;
+pub use config::controller::{ControllerConfig, Law};
+pub use control::controller::TrackingController;
+pub use control::output::ControlOutput;
+pub use control::state::ControllerState;
 pub use error::{ConfigError, StepError};
-pub use error_source::ErrorSource;
-pub use kinematics::Kinematics;
-pub use metrics::{Metrics, MetricsAccumulator};
-pub use params::{ModelParams, Preset};
-pub use plant::{AirData, Plant, PlantState};
+pub use estimation::discrete_observer::{DiscreteObserver, ObserverReport};
+pub use estimation::sampled_observer::{Freshness, ObserverKind, SampledObserver, SamplingAdvice};
+pub use law::control_law::ControlLaw;
+pub use law::error_source::ErrorSource;
+pub use law::saturation::Saturation;
+pub use law::switching::Switching;
+pub use model::atmosphere::Atmosphere;
+pub use model::disturbance::Disturbance;
+pub use model::dynamics::Airship;
+pub use model::kinematics::Kinematics;
+pub use model::params::{ModelParams, Preset};
+pub use model::plant::{AirData, Plant, PlantState};
+pub use model::wind::{Wind, WindConfig};
 pub use reference::{Helix, Reference, ReferencePoint, ReferenceSource, SampledReference};
-pub use sampled_observer::{Freshness, ObserverKind, SampledObserver, SamplingAdvice};
-pub use saturation::Saturation;
-pub use scenario::{InitialState, Measurement, Scenario};
-pub use sensors::{AttitudeSensor, PositionSensor, Sensors};
+pub use sensing::sensors::{AttitudeSensor, PositionSensor, Sensors};
+pub use simulation::metrics::{Metrics, MetricsAccumulator};
+pub use simulation::scenario::{InitialState, Measurement, Scenario};
 pub use simulation::{Sample, Simulation};
-pub use switching::Switching;
-pub use wind::{Wind, WindConfig};
 
 /// The six channels of x1 (and of x2, D, e1), in order.
 pub const AXES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];

@@ -2,17 +2,17 @@
 //! airship model (the controller's nominal model), an optional relative plant mismatch, the
 //! reference, the disturbance, measurement noise and every controller setting. Defaults are the
 //! paper's scenario; the serde form is the scenario file (TOML for the CLI, JSON for wasm).
-use crate::atmosphere::Atmosphere;
-use crate::controller_config::ControllerConfig;
-use crate::disturbance::Disturbance;
+use crate::config::controller::ControllerConfig;
 use crate::error::ConfigError;
-use crate::noise::MeasurementNoise;
-use crate::params::ModelParams;
-use crate::plant::{Plant, PlantState};
+use crate::estimation::sampled_observer::ObserverKind;
+use crate::model::atmosphere::Atmosphere;
+use crate::model::disturbance::Disturbance;
+use crate::model::params::ModelParams;
+use crate::model::plant::{Plant, PlantState};
+use crate::model::wind::WindConfig;
 use crate::reference::Helix;
-use crate::sampled_observer::ObserverKind;
-use crate::sensors::Sensors;
-use crate::wind::WindConfig;
+use crate::sensing::noise::MeasurementNoise;
+use crate::sensing::sensors::Sensors;
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
@@ -272,7 +272,7 @@ impl Scenario {
                 .in_section("initial"));
             }
         }
-        if libm::cos(init.x1[4]).abs() < crate::kinematics::SINGULAR_MARGIN {
+        if libm::cos(init.x1[4]).abs() < crate::model::kinematics::SINGULAR_MARGIN {
             return Err(ConfigError::at("attitude", 1, init.x1[4], "|theta| away from 90 deg").in_section("initial"));
         }
         for (name, v) in self.mismatch.0.fields() {

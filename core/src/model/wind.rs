@@ -3,9 +3,9 @@
 //! direction the air moves to). The total wind at the airship is
 //! W(p, t) = mean + profile(-z) + turbulence(t) + gust(t); its rate along the flight path
 //! dW/dt = d profile/dh * (-z_dot) + turbulence'(t) + gust'(t) enters the dynamics with it.
-//! Every key is in [`crate::schema::WIND`]; the default is no wind.
+//! Every key is in [`crate::config::schema::WIND`]; the default is no wind.
 use crate::error::ConfigError;
-use crate::turbulence::{self, DrydenFilter, Turbulence};
+use crate::model::turbulence::{self, DrydenFilter, Turbulence};
 use crate::Vector3;
 use libm::{cos, sin};
 use serde::{Deserialize, Serialize};

@@ -12,23 +12,25 @@
 //! Every sampled run (the native `sampled` simulation, the FMU, the C ABI, wasm) calls exactly
 //! these two. The law and the state derivative are also what the `continuous` simulation
 //! integrates jointly with the plant. Never allocates, never panics on finite input.
-use crate::auxiliary::AuxState;
-use crate::bnftsmc::LawInput;
-use crate::control_law::ControlLaw;
-use crate::control_output::ControlOutput;
-use crate::controller_config::ControllerConfig;
-use crate::controller_state::ControllerState;
-use crate::discrete_observer::{DiscreteObserver, ObserverReport};
-use crate::dynamics::Airship;
+use crate::config::controller::ControllerConfig;
+use crate::control::output::ControlOutput;
+use crate::control::state::ControllerState;
 use crate::error::{ConfigError, StepError};
-use crate::error_source::ErrorSource;
-use crate::guard::{check_bounded, check_finite, DIVERGENCE_BOUNDS};
-use crate::kinematics::Kinematics;
-use crate::observer::Observer;
+use crate::estimation::discrete_observer::{DiscreteObserver, ObserverReport};
+use crate::estimation::eso::Observer;
+use crate::estimation::sampled_observer::{
+    Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice,
+};
+use crate::law::auxiliary::AuxState;
+use crate::law::bnftsmc::LawInput;
+use crate::law::control_law::ControlLaw;
+use crate::law::error_source::ErrorSource;
+use crate::law::saturation::Saturation;
+use crate::model::dynamics::Airship;
+use crate::model::kinematics::Kinematics;
+use crate::numerics::guard::{check_bounded, check_finite, DIVERGENCE_BOUNDS};
+use crate::numerics::step_policy::{substeps, valid_step};
 use crate::reference::{Reference, ReferenceSource};
-use crate::sampled_observer::{Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
-use crate::saturation::Saturation;
-use crate::step_policy::{substeps, valid_step};
 use crate::{all_finite, Vector6};
 
 /// A measurement farther than this from the position estimate, on any axis, restarts the
@@ -389,8 +391,8 @@ fn check_inputs(t: f64, y: &Vector6) -> Result<(), StepError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::step_policy::MAX_SUBSTEPS;
-    use crate::switching::Switching;
+    use crate::law::switching::Switching;
+    use crate::numerics::step_policy::MAX_SUBSTEPS;
 
     fn y0() -> Vector6 {
         crate::InitialState::default().state().x1

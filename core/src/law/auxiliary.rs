@@ -41,7 +41,7 @@ impl AuxiliarySystem {
         };
         let mut s = *x;
         for _ in 0..n {
-            s = crate::rk4::rk4(0.0, &s, hs, |_, s| Ok::<_, core::convert::Infallible>(f(s)))
+            s = crate::numerics::rk4::rk4(0.0, &s, hs, |_, s| Ok::<_, core::convert::Infallible>(f(s)))
                 .unwrap_or_else(|e| match e {});
         }
         s

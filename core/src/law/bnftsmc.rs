@@ -11,8 +11,8 @@
 //! Each |phi| costs one power: |phi1|^k1 = |phi1| |phi1|^(k1-1) and
 //! |phi2|^(2-k2) = |phi2| / |phi2|^(k2-1), |phi2|^k2 = |phi2| |phi2|^(k2-1). With k1 > 1 and
 //! k2 < 2 every term is finite at phi = 0: the law is nonsingular.
-use crate::auxiliary::AuxiliarySystem;
-use crate::switching::{sign, Switching};
+use crate::law::auxiliary::AuxiliarySystem;
+use crate::law::switching::{sign, Switching};
 use crate::Vector6;
 
 /// a^b for a >= 0 and 0 < b < 1 as exp(b ln a), 0 at a = 0: half the cost of libm's general

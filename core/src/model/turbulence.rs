@@ -4,7 +4,7 @@
 //! discretization of the filter (the sampled process has exactly the continuous one's
 //! statistics at the grid points), from a SplitMix64 seed through libm: the same seed gives the
 //! same turbulence on every target. Between grid points the wind is linear in time.
-use crate::noise::SplitMix64;
+use crate::sensing::noise::SplitMix64;
 use crate::Vector3;
 use libm::{exp, expm1, floor, sqrt};
 

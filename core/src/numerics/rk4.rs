@@ -11,7 +11,7 @@ pub trait OdeState: Copy {
 #[macro_export]
 macro_rules! ode_state {
     ($t:ty { $($field:ident),+ }) => {
-        impl $crate::rk4::OdeState for $t {
+        impl $crate::numerics::rk4::OdeState for $t {
             #[inline]
             fn add_scaled(&self, k: &Self, h: f64) -> Self {
                 Self { $($field: self.$field + k.$field * h),+ }

@@ -4,7 +4,7 @@
 //! accuracy classes of real receivers: what the truth is, not what the controller is told (its
 //! `controller.measurement_noise` declares that).
 use crate::error::ConfigError;
-use crate::sampled_observer::Freshness;
+use crate::estimation::sampled_observer::Freshness;
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 

@@ -2,10 +2,10 @@
 //! baseline"; paper eqs. 37-50): the law's gains with its auxiliary step. BNFTSMC carries the
 //! anti-windup auxiliary system (paper eq. 40); BSMC has none, so its lambda stays at zero. The
 //! choice between them is made here, once, from [`crate::Law`].
-use crate::auxiliary::{AuxState, AuxiliarySystem};
-use crate::bnftsmc::{Bnftsmc, LawInput, LawOutput};
-use crate::bsmc::Bsmc;
-use crate::controller_config::{ControllerConfig, Law};
+use crate::config::controller::{ControllerConfig, Law};
+use crate::law::auxiliary::{AuxState, AuxiliarySystem};
+use crate::law::bnftsmc::{Bnftsmc, LawInput, LawOutput};
+use crate::law::bsmc::Bsmc;
 use crate::Vector6;
 
 /// The law a controller applies, with its own gains.

@@ -9,9 +9,9 @@
 //!
 //! The yaw component of e0 is wrapped to [-pi, pi) (the identity for |e0| < pi), so a yaw
 //! measurement wrapped by the sensor does not kick the observer by 2 pi.
-use crate::controller_config::ControllerConfig;
-use crate::rk4::rk4_from;
-use crate::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
+use crate::config::controller::ControllerConfig;
+use crate::estimation::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
+use crate::numerics::rk4::rk4_from;
 use crate::Vector6;
 
 /// Gains l, h, a1, a2, a3 and the derived betas.
@@ -26,7 +26,7 @@ pub struct Observer {
     bandwidth: f64,
 }
 
-pub use crate::sampled_observer::MAX_SAMPLED_BANDWIDTH_STEP;
+pub use crate::estimation::sampled_observer::MAX_SAMPLED_BANDWIDTH_STEP;
 
 impl Observer {
     /// The observer of validated gains (A Hurwitz: a1, a2, a3 > 0 and a1 a2 > a3; h > l > 0:
@@ -86,7 +86,7 @@ impl SampledObserver for Observer {
 
     /// The observer equations with y held, in `substeps` equal RK4 steps over h.
     fn predict(&self, post: &Estimate, held: &HeldSample<'_>, h: f64, substeps: u32) -> Estimate {
-        let all = held.fresh == crate::sampled_observer::Freshness::ALL;
+        let all = held.fresh == crate::estimation::sampled_observer::Freshness::ALL;
         let f = |s: &Estimate, drift: Vector6| {
             let mut e0 = Self::output_error(held.y, &s.x1);
             if !all {

@@ -1,15 +1,15 @@
 //! Validation of the configuration types against their parameter tables (docs/control.md,
 //! "Defaults and allowed ranges"; docs/model.md, "Validity of the parameters" and "Wind"). The
-//! types sit below the tables ([`crate::schema`] reads them), so their `validate` methods live
+//! types sit below the tables ([`crate::config::schema`] reads them), so their `validate` methods live
 //! here, above both: every key against its row, then the checks that span keys.
-use crate::controller_config::ControllerConfig;
+use crate::config::controller::ControllerConfig;
+use crate::config::schema;
 use crate::error::ConfigError;
-use crate::params::ModelParams;
-use crate::schema;
-use crate::wind::WindConfig;
+use crate::model::params::ModelParams;
+use crate::model::wind::WindConfig;
 
 impl ControllerConfig {
-    /// Checks every entry of the parameter table ([`crate::schema`]) and the nominal model.
+    /// Checks every entry of the parameter table ([`crate::config::schema`]) and the nominal model.
     pub fn validate(&self) -> Result<(), ConfigError> {
         for p in schema::controller_parameters() {
             p.validate(self)?;
@@ -27,7 +27,7 @@ impl ModelParams {
             p.validate(self)?;
         }
         // The full 6x6 mass matrix must be positive definite (a CG offset can break it).
-        let mass = crate::dynamics::mass_matrix(self);
+        let mass = crate::model::dynamics::mass_matrix(self);
         if mass.cholesky().is_none() {
             return Err(ConfigError::new("z_g", self.z_g, "a CG offset that keeps the mass matrix positive definite"));
         }
@@ -36,7 +36,7 @@ impl ModelParams {
 }
 
 impl WindConfig {
-    /// Every key against its range in [`crate::schema::WIND`], then the profile and the keys that
+    /// Every key against its range in [`crate::config::schema::WIND`], then the profile and the keys that
     /// depend on each other; the error is in section `wind`.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.validate_unlocated().map_err(|e| e.in_section("wind"))

@@ -2,15 +2,15 @@
 //! nu_dot = M^-1 (f + u) + R^-1 (D(t) + d_extra) (docs/model.md: the lumped disturbance D is an
 //! acceleration in x2 coordinates), integrated by RK4 with u held over the step. In a wind field
 //! or the standard atmosphere the forces act on the air-relative velocity (docs/model.md, "Wind").
-use crate::atmosphere::Atmosphere;
-use crate::disturbance::Disturbance;
-use crate::dynamics::Airship;
 use crate::error::{ConfigError, StepError};
-use crate::kinematics::Kinematics;
-use crate::kinematics::{join, split};
-use crate::params::ModelParams;
-use crate::rk4::rk4;
-use crate::wind::{Wind, WindConfig};
+use crate::model::atmosphere::Atmosphere;
+use crate::model::disturbance::Disturbance;
+use crate::model::dynamics::Airship;
+use crate::model::kinematics::Kinematics;
+use crate::model::kinematics::{join, split};
+use crate::model::params::ModelParams;
+use crate::model::wind::{Wind, WindConfig};
+use crate::numerics::rk4::rk4;
 use crate::{all_finite, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -25,7 +25,7 @@ pub struct PlantState {
 
 crate::ode_state!(PlantState { x1, nu });
 
-/// Bounds of a physical airship state: |v| [m/s] and |w| [rad/s] (docs/control.md, "Divergence
+/// Bounds of a physical airship state: |v| \[m/s\] and |w| \[rad/s\] (docs/control.md, "Divergence
 /// guard").
 pub const PLANT_VELOCITY_BOUNDS: [f64; 2] = [1e3, 1e2];
 
@@ -33,7 +33,7 @@ impl PlantState {
     /// `StepError::Diverged` when a body velocity is non-finite or beyond
     /// [`PLANT_VELOCITY_BOUNDS`].
     pub fn check_bounds(&self) -> Result<(), StepError> {
-        crate::guard::check_bounded("plant nu", &self.nu, PLANT_VELOCITY_BOUNDS)
+        crate::numerics::guard::check_bounded("plant nu", &self.nu, PLANT_VELOCITY_BOUNDS)
     }
 
     /// Every component finite.
@@ -46,16 +46,16 @@ impl PlantState {
     }
 }
 
-/// Air data of the body-frame air-relative velocity v_r = (u_r, v_r, w_r): airspeed |v_r| [m/s],
-/// angle of attack alpha = atan2(w_r, u_r) [rad] and sideslip beta = asin(v_r / |v_r|) [rad]
+/// Air data of the body-frame air-relative velocity v_r = (u_r, v_r, w_r): airspeed |v_r| \[m/s\],
+/// angle of attack alpha = atan2(w_r, u_r) \[rad\] and sideslip beta = asin(v_r / |v_r|) \[rad\]
 /// (both 0 at zero airspeed, where they are undefined).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct AirData {
-    /// |v_r| [m/s].
+    /// |v_r| \[m/s\].
     pub airspeed: f64,
-    /// atan2(w_r, u_r) [rad].
+    /// atan2(w_r, u_r) \[rad\].
     pub alpha: f64,
-    /// asin(v_r / |v_r|) [rad].
+    /// asin(v_r / |v_r|) \[rad\].
     pub beta: f64,
 }
 
@@ -106,7 +106,7 @@ impl Plant {
         Ok(self)
     }
 
-    /// Holds a uniform external wind `w` (NED) [m/s] added to the field (the airship FMU's and
+    /// Holds a uniform external wind `w` (NED) \[m/s\] added to the field (the airship FMU's and
     /// libstrato's `wind` inputs); zero restores the field alone, bit for bit.
     pub fn set_external_wind(&mut self, w: Vector3) {
         self.wind.set_external(w);
@@ -134,14 +134,14 @@ impl Plant {
         self.wind.sync(t);
     }
 
-    /// The wind W (NED) [m/s] at the airship at t and its rate along the path [m/s^2].
+    /// The wind W (NED) \[m/s\] at the airship at t and its rate along the path \[m/s^2\].
     pub fn wind_at(&self, t: f64, x: &PlantState) -> Result<(Vector3, Vector3), StepError> {
         let kin = Kinematics::of_x1(&x.x1)?;
         let (v, _) = split(&x.nu);
         Ok(self.wind.at(t, &Vector3::new(x.x1[0], x.x1[1], x.x1[2]), &(kin.r1 * v)))
     }
 
-    /// The air-relative velocity v_r = v - R1^T W in the body frame [m/s] (airspeed |v_r|,
+    /// The air-relative velocity v_r = v - R1^T W in the body frame \[m/s\] (airspeed |v_r|,
     /// angle of attack atan2(w_r, u_r), sideslip asin(v_r / |v_r|)).
     pub fn air_velocity(&self, t: f64, x: &PlantState) -> Result<Vector3, StepError> {
         let kin = Kinematics::of_x1(&x.x1)?;
@@ -211,10 +211,10 @@ impl Plant {
 
     /// `substeps(h, max_step)` equal RK4 steps over [t, t + h) (the plant FMU's doStep).
     pub fn advance(&self, t: f64, x: &PlantState, u: &Vector6, h: f64, max_step: f64) -> Result<PlantState, StepError> {
-        if !crate::step_policy::valid_step(h, max_step) {
+        if !crate::numerics::step_policy::valid_step(h, max_step) {
             return Err(StepError::InvalidStep { dt: h });
         }
-        let n = crate::step_policy::substeps(h, max_step);
+        let n = crate::numerics::step_policy::substeps(h, max_step);
         let hs = h / n as f64;
         let mut s = *x;
         if self.wind.turbulence().is_some() {

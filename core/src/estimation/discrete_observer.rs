@@ -15,11 +15,13 @@
 //! estimate has no sampling bias at any T: one bandwidth omega_o serves 10 Hz and 1 kHz alike.
 //!
 //! A channel with a declared measurement noise std sigma > 0 uses instead the steady-state
-//! Kalman gains of the same model ([`crate::kalman`]; docs/control.md, "Declared measurement
+//! Kalman gains of the same model ([`crate::estimation::kalman`]; docs/control.md, "Declared measurement
 //! noise"), with its disturbance rate q as the process noise.
-use crate::controller_config::ControllerConfig;
-use crate::kalman::{self, Pole};
-use crate::sampled_observer::{Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
+use crate::config::controller::ControllerConfig;
+use crate::estimation::kalman::{self, Pole};
+use crate::estimation::sampled_observer::{
+    Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice,
+};
 use crate::{Vector3, Vector6};
 
 /// The slowest sample time the discrete observer is meant for \[s\] (docs/control.md).
@@ -156,7 +158,7 @@ impl DiscreteObserver {
 
     /// The correction with gains already computed for the interval.
     pub fn correct_with(g: &CorrectionGains, prior: &Estimate, y: &Vector6) -> Estimate {
-        let e = crate::observer::Observer::output_error(y, &prior.x1);
+        let e = crate::estimation::eso::Observer::output_error(y, &prior.x1);
         Estimate {
             x1: prior.x1 + g.l1.component_mul(&e),
             x2: prior.x2 + g.l2.component_mul(&e),

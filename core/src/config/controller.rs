@@ -1,12 +1,12 @@
 //! The controller's configuration (docs/control.md, "Defaults and allowed ranges"; paper
 //! Table 1): the control law and every gain, limit and the nominal model, with the serde shape of
 //! the scenario file's `[controller]` table. A plain value at the bottom of the crate: the
-//! parameter table ([`crate::schema::CONTROLLER`]) reads it, and its validation
+//! parameter table ([`crate::config::schema::CONTROLLER`]) reads it, and its validation
 //! (`ControllerConfig::validate`) sits with that table.
-use crate::error_source::ErrorSource;
-use crate::params::ModelParams;
-use crate::saturation::Saturation;
-use crate::switching::Switching;
+use crate::law::error_source::ErrorSource;
+use crate::law::saturation::Saturation;
+use crate::law::switching::Switching;
+use crate::model::params::ModelParams;
 use serde::{Deserialize, Serialize};
 
 /// Which observer a sampled controller runs (`controller.observer`).

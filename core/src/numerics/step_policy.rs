@@ -1,7 +1,7 @@
 //! The RK4 step policy (docs/scenario.md, "Simulation semantics"): which intervals the
 //! integrators accept and into how many equal substeps of at most `max_step` they cut one.
 //! The plant, the controller and the loop all advance through it.
-pub use crate::limits::MAX_SUBSTEPS;
+pub use crate::numerics::limits::MAX_SUBSTEPS;
 
 /// True when h is a step the integrators take: > 0, finite, and at most [`MAX_SUBSTEPS`]
 /// substeps of `max_step`.

@@ -5,8 +5,8 @@
 //! s = e2_hat + c1 e1
 //! B u = -F(y, x2_hat) + x1_d_ddot - c1 e2_hat - e1 - rho_s s - eta sw(s)
 //! ```
-use crate::bnftsmc::{LawInput, LawOutput};
-use crate::switching::Switching;
+use crate::law::bnftsmc::{LawInput, LawOutput};
+use crate::law::switching::Switching;
 use crate::Vector6;
 
 /// The BSMC gains.

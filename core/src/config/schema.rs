@@ -4,14 +4,14 @@
 //! Validation, the scenario comments of `strato scenario --print-default`, the FMU variable rows,
 //! the C header's comments and the bindings all read these tables (docs/control.md, "Defaults and
 //! allowed ranges"; docs/model.md, "Validity of the parameters").
-use crate::atmosphere::Atmosphere;
-use crate::controller_config::{ControllerConfig, Law};
+use crate::config::controller::{ControllerConfig, Law};
 use crate::error::ConfigError;
-use crate::error_source::ErrorSource;
-use crate::params::ModelParams;
-use crate::sampled_observer::ObserverKind;
-use crate::switching::Switching;
-use crate::wind::WindConfig;
+use crate::estimation::sampled_observer::ObserverKind;
+use crate::law::error_source::ErrorSource;
+use crate::law::switching::Switching;
+use crate::model::atmosphere::Atmosphere;
+use crate::model::params::ModelParams;
+use crate::model::wind::WindConfig;
 
 /// How a parameter is stored and exchanged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -337,7 +337,7 @@ macro_rules! wind {
 pub const MAX_WIND_SEED: f64 = 9_007_199_254_740_992.0;
 
 /// Every scalar and vector key of the scenario's `[wind]` table ([`WindConfig`]), in the order of
-/// its fields; the altitude `profile`, a list of up to [`crate::wind::MAX_PROFILE`] points, is
+/// its fields; the altitude `profile`, a list of up to [`crate::model::wind::MAX_PROFILE`] points, is
 /// validated by `WindConfig::validate` after these. Three-channel keys are north, east, down.
 #[rustfmt::skip] // one entry per line: the line that defines the parameter
 pub static WIND: [Parameter<WindConfig>; 11] = [
@@ -346,7 +346,7 @@ pub static WIND: [Parameter<WindConfig>; 11] = [
     wind!("turbulence_probability", turbulence_probability,
         "Dryden intensity by probability of exceedance (MIL-F-8785C high-altitude figure); 0 = off", "1",
         "0 or one of 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6",
-        |_, _, v| v == 0.0 || crate::turbulence::exceedance_row(v).is_some()),
+        |_, _, v| v == 0.0 || crate::model::turbulence::exceedance_row(v).is_some()),
     wind!("turbulence_altitude", turbulence_altitude, "altitude the exceedance figure is read at", "m",
         "a finite number", |_, _, v| finite(v)),
     wind!("turbulence_sigma", turbulence_sigma, "explicit Dryden std of each component (instead of the probability); 0 = off",

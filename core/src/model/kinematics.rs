@@ -4,7 +4,7 @@ use crate::error::StepError;
 use crate::{Matrix3, Vector3, Vector6};
 use libm::sincos;
 
-pub use crate::limits::SINGULAR_MARGIN;
+pub use crate::numerics::limits::SINGULAR_MARGIN;
 
 /// R, R^-1 and the trigonometry of one attitude, computed once and reused.
 #[derive(Debug, Clone, Copy, PartialEq)]

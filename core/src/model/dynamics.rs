@@ -2,8 +2,8 @@
 //! "Dynamics"; paper eq. 10) and the control form x2_dot = F(x1, x2) + B(x1) u + D with
 //! F = R_dot nu + R M^-1 f, B = R M^-1, B^-1 = M R^-1 (docs/control.md; paper eqs. 11-15).
 use crate::error::ConfigError;
-use crate::kinematics::{join, split, Kinematics};
-use crate::params::ModelParams;
+use crate::model::kinematics::{join, split, Kinematics};
+use crate::model::params::ModelParams;
 use crate::{Matrix3, Matrix6, Vector3, Vector6};
 use libm::{asin, atan2, cbrt, pow, sqrt};
 
@@ -165,7 +165,7 @@ impl Airship {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::ModelParams;
+    use crate::model::params::ModelParams;
 
     fn ship() -> Airship {
         Airship::new(ModelParams::strato80()).unwrap()

@@ -5,17 +5,17 @@
 //! over [t_k, t_k + dt). `continuous`: one RK4 step of the joint state (plant, observer, auxiliary
 //! system) with the observer seeing the plant's x1 at each stage. `sampled`: the controller takes
 //! its own RK4 step with y_k held, the plant takes its own.
-use crate::control_output::ControlOutput;
-use crate::controller::TrackingController;
-use crate::controller_state::ControllerState;
+use crate::control::controller::TrackingController;
+use crate::control::output::ControlOutput;
+use crate::control::state::ControllerState;
 use crate::error::{ConfigError, StepError};
-use crate::kinematics::Kinematics;
-use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::noise::NoiseSource;
-use crate::plant::{Plant, PlantState};
+use crate::model::kinematics::Kinematics;
+use crate::model::plant::{Plant, PlantState};
+use crate::numerics::rk4::{rk4, OdeState};
 use crate::reference::{Reference, ReferenceSource};
-use crate::rk4::{rk4, OdeState};
-use crate::scenario::{Measurement, Scenario};
+use crate::sensing::noise::NoiseSource;
+use crate::simulation::metrics::{Metrics, MetricsAccumulator};
+use crate::simulation::scenario::{Measurement, Scenario};
 use crate::{Vector3, Vector6};
 
 /// Everything recorded at one sample t_k (before the step from t_k).
@@ -108,7 +108,7 @@ const COLUMN_NAMES: [&str; 83] = [
     "wind_north", "wind_east", "wind_down", "airspeed",
 ];
 
-pub use crate::plant::PLANT_VELOCITY_BOUNDS;
+pub use crate::model::plant::PLANT_VELOCITY_BOUNDS;
 
 /// Plant and controller state integrated together in `continuous` mode.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,8 +2,8 @@
 //! "Anti-windup auxiliary system"): the a-priori observer estimate, the auxiliary system and the
 //! time since each measurement group's last correction. What the FMU saves and the continuous
 //! simulation integrates jointly with the plant.
-use crate::rk4::OdeState;
-use crate::sampled_observer::Estimate;
+use crate::estimation::sampled_observer::Estimate;
+use crate::numerics::rk4::OdeState;
 use crate::{all_finite, Vector6};
 use serde::{Deserialize, Serialize};
 

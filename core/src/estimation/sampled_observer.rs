@@ -1,15 +1,15 @@
 //! What a sampled controller asks of its observer (docs/control.md, "Observers of a sampled
 //! controller"): at sample t_k, correct the a-priori estimate with y_k; over the interval
 //! [t_k, t_k + T), predict it with y_k and sat(u_k) held. Two observers answer: the paper's
-//! continuous ESO ([`crate::observer`]; no correction, RK4 over the interval) and the
-//! discrete-time ESO ([`crate::discrete_observer`]; exact for the sampled double integrator).
-use crate::dynamics::Airship;
-use crate::kinematics::Kinematics;
-use crate::rk4::OdeState;
+//! continuous ESO ([`crate::estimation::eso`]; no correction, RK4 over the interval) and the
+//! discrete-time ESO ([`crate::estimation::discrete_observer`]; exact for the sampled double integrator).
+use crate::model::dynamics::Airship;
+use crate::model::kinematics::Kinematics;
+use crate::numerics::rk4::OdeState;
 use crate::Vector6;
 use core::fmt;
 
-pub use crate::controller_config::ObserverKind;
+pub use crate::config::controller::ObserverKind;
 
 /// Largest h l dt for which the sampled paper's ESO stays close to the continuous one
 /// (docs/scenario.md).

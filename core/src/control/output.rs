@@ -1,8 +1,8 @@
 //! What the controller produced at one sample (docs/scenario.md, "Simulation semantics"): the
 //! command before and after saturation, the errors, the sliding variable and the estimates the
 //! law used. Every boundary reports these.
+use crate::estimation::sampled_observer::Freshness;
 use crate::reference::ReferencePoint;
-use crate::sampled_observer::Freshness;
 use crate::Vector6;
 
 /// What the controller produced at one sample.
@@ -28,7 +28,7 @@ pub struct ControlOutput {
     pub x2_hat: Vector6,
     /// The disturbance estimate the law used.
     pub d_hat: Vector6,
-    /// The measurement was farther than [`crate::controller::REACQUIRE_DISTANCE`] from the estimate, and the
+    /// The measurement was farther than [`crate::control::controller::REACQUIRE_DISTANCE`] from the estimate, and the
     /// controller restarted from it (boundaries log this).
     pub restarted: bool,
     /// Which groups of y were new measurements (a stale group's y was not used: the a-priori
