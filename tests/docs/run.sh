@@ -6,7 +6,7 @@
 #    copies it and docs/figures/ must be what `strato paper` produces today (regenerate them with
 #    docs/update-readme-figures.sh);
 #  - figures the prose quotes: the time after which BNFTSMC stays below 1e-5 m, measured with
-#    `strato simulate --csv`; the README's list of core/src files is `ls core/src`; the TOML
+#    `strato simulate --csv`; the README's list of core/src files is every .rs file under it; the TOML
 #    example of docs/scenario.md is a valid scenario.
 # It repackages target/fmu, installs libstrato under /usr/local and rebuilds wasm/www (README
 # commands), so ./test.sh runs it after the suites that read those.
@@ -72,8 +72,8 @@ for f in README.md docs/scenario.md docs/control.md; do
 done
 
 # The README's list of core's files.
-listed=$(sed -n '/^Inside `core\/src\/`/,/^$/p' README.md | grep -o '`[a-z0-9_]*\.rs`' | tr -d '`' | sort)
-actual=$(ls core/src | sort)
+listed=$(sed -n '/^Inside `core\/src\/`/,/checks that this list is/p' README.md | grep -o '`[a-z0-9_/]*\.rs`' | tr -d '`' | sort)
+actual=$(cd core/src && find . -name '*.rs' | sed 's|^\./||' | sort)
 check "README.md lists every file of core/src (and no other)" "[ \"\$listed\" = \"\$actual\" ] || { diff <(echo \"\$listed\") <(echo \"\$actual\"); false; }"
 
 # The TOML blocks of docs/scenario.md are scenarios strato accepts.
