@@ -1,20 +1,14 @@
 //! `strato`: the paper's run, single scenarios, scenario files and robustness campaigns.
 mod campaign;
-mod campaign_report;
-mod campaign_run;
-mod cosim;
-mod csv;
-mod deployed;
-mod figures;
-mod fmi2;
+mod fmi;
 mod paper;
-mod real_sensors;
-mod report;
 mod scenario_file;
-mod score;
 mod simulate;
-mod table;
 mod tune;
+
+// The paths fmi/cosim.rs names (another change rewrites that file; the move left it as it was).
+use campaign::run as campaign_run;
+use fmi::fmi2;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -253,7 +247,7 @@ enum Command {
     /// Core's metrics of a closed loop run elsewhere, from its trace (a CSV: t, h, e1 and sat(u)
     /// per sample, then a final row of t_end and e1 with u empty; `simulate --csv` writes one),
     /// printed as the JSON of `simulate --json`.
-    #[command(after_help = score::FORMAT)]
+    #[command(after_help = simulate::score::FORMAT)]
     Score {
         /// The trace (`-` or absent: standard input).
         trace: Option<PathBuf>,
@@ -399,7 +393,7 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             let fmus = match (&controller_fmu, &plant_fmu) {
-                (Some(c), Some(p)) => match cosim::FmuPair::load(c, p, plant_names.as_deref()) {
+                (Some(c), Some(p)) => match fmi::cosim::FmuPair::load(c, p, plant_names.as_deref()) {
                     Ok(pair) => Some(pair),
                     Err(e) => {
                         eprintln!("strato campaign: {e}");
@@ -441,7 +435,7 @@ fn main() -> ExitCode {
                 }
             }
             if rows_only {
-                return match campaign_run::rows(&cfg, &indices, jobs, fmus.as_ref()) {
+                return match campaign::run::rows(&cfg, &indices, jobs, fmus.as_ref()) {
                     Ok(rows) => {
                         let text: String = rows.iter().map(|r| r.join(",") + "\n").collect();
                         emit(&text);
@@ -459,7 +453,7 @@ fn main() -> ExitCode {
             }
             let csv = out.join("cases.csv");
             if todo {
-                return match campaign_run::prepare(&cfg, &csv, fmus.as_ref()) {
+                return match campaign::run::prepare(&cfg, &csv, fmus.as_ref()) {
                     Ok((_, todo)) => {
                         emit(&ranges(&todo));
                         ExitCode::SUCCESS
@@ -472,9 +466,9 @@ fn main() -> ExitCode {
             }
             let started = std::time::Instant::now();
             let (rows, speed) = if report_only {
-                match campaign_run::finish(&cfg, &csv, fmus.as_ref()) {
+                match campaign::run::finish(&cfg, &csv, fmus.as_ref()) {
                     Ok(rows) => {
-                        let speed = ran.map(|cases| campaign_report::Throughput {
+                        let speed = ran.map(|cases| campaign::report::Throughput {
                             cases,
                             seconds: elapsed.unwrap_or(f64::NAN),
                             on: runner.clone().unwrap_or_else(|| "an external runner".into()),
@@ -487,10 +481,10 @@ fn main() -> ExitCode {
                     }
                 }
             } else {
-                match campaign_run::run(&cfg, &csv, jobs, true, fmus.as_ref()) {
+                match campaign::run::run(&cfg, &csv, jobs, true, fmus.as_ref()) {
                     Ok((rows, ran)) => {
                         let threads = jobs.map_or_else(rayon::current_num_threads, |j| j.max(1));
-                        let speed = campaign_report::Throughput {
+                        let speed = campaign::report::Throughput {
                             cases: ran,
                             seconds: started.elapsed().as_secs_f64(),
                             on: format!("{threads} threads"),
@@ -503,12 +497,12 @@ fn main() -> ExitCode {
                     }
                 }
             };
-            let header = campaign_run::header(&cfg);
+            let header = campaign::run::header(&cfg);
             let name = config.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
-            let text = campaign_report::summary(&cfg, &name, &header, &rows, speed.as_ref());
+            let text = campaign::report::summary(&cfg, &name, &header, &rows, speed.as_ref());
             let write = std::fs::write(out.join("summary.txt"), &text)
                 .map_err(|e| e.to_string())
-                .and_then(|_| campaign_report::write(&out, &cfg, &header, &rows, &text));
+                .and_then(|_| campaign::report::write(&out, &cfg, &header, &rows, &text));
             if let Err(e) = write {
                 eprintln!("strato campaign: {e}");
                 return ExitCode::from(1);
@@ -528,7 +522,7 @@ fn main() -> ExitCode {
                     (std::io::stdin().read_to_string(&mut t).map(|_| t).map_err(|e| e.to_string()), "stdin".into())
                 }
             };
-            match text.and_then(|t| score::score(&t, &origin)) {
+            match text.and_then(|t| simulate::score::score(&t, &origin)) {
                 Ok(m) => {
                     emit(&format!("{}\n", simulate::json(&m)));
                     ExitCode::SUCCESS

@@ -72,10 +72,10 @@ const TERMS: [Term; 12] = [
     ("itae_attitude", |o| o.itae_attitude, |c| c.metrics.map_or(0.0, |m| m.itae_att)),
     ("ise_force", |o| o.ise_force, |c| c.metrics.map_or(0.0, |m| m.ise_force)),
     ("ise_torque", |o| o.ise_torque, |c| c.metrics.map_or(0.0, |m| m.ise_torque)),
-    ("peak_force", |o| o.peak_force, |c| c.metrics.map_or(0.0, |m| crate::table::input_groups(&m)[0])),
-    ("peak_torque", |o| o.peak_torque, |c| c.metrics.map_or(0.0, |m| crate::table::input_groups(&m)[1])),
-    ("tv_force", |o| o.tv_force, |c| c.metrics.map_or(0.0, |m| crate::table::input_groups(&m)[2])),
-    ("tv_torque", |o| o.tv_torque, |c| c.metrics.map_or(0.0, |m| crate::table::input_groups(&m)[3])),
+    ("peak_force", |o| o.peak_force, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[0])),
+    ("peak_torque", |o| o.peak_torque, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[1])),
+    ("tv_force", |o| o.tv_force, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[2])),
+    ("tv_torque", |o| o.tv_torque, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[3])),
 ];
 
 impl Objective {

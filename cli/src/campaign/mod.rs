@@ -4,6 +4,9 @@
 //! (measurement, sample time and observer drawn together). Case i draws its values from its own
 //! seed, so a case is reproducible alone (`strato simulate CAMPAIGN.toml --case SEED`) and
 //! results do not depend on the thread count.
+pub mod report;
+pub mod run;
+
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use strato_core::noise::SplitMix64;
@@ -465,7 +468,7 @@ pub fn plan_line(cfg: &CampaignConfig, case: &Case) -> String {
         "plant": s.plant_params(),
         "nominal": s.model,
         "scenario": s,
-        "columns": crate::campaign_run::header(cfg),
+        "columns": run::header(cfg),
         "criteria": cfg.criteria,
     })
     .to_string()

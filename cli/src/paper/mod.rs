@@ -1,12 +1,17 @@
 //! `strato paper`: the paper's scenario (docs/scenario.md) for BNFTSMC and BSMC. Table 2 comes
 //! from `continuous` measurement (the paper's analysis: plant, ESO and auxiliary system in one
 //! RK4 step); "As deployed" runs the same laws as a digital controller (`sampled`), with the
-//! paper's ESO and the discrete observer, from 5 Hz to 5 kHz ([`crate::deployed`]). CSVs,
+//! paper's ESO and the discrete observer, from 5 Hz to 5 kHz ([`deployed`]). CSVs,
 //! figures 4-18 and `report.html`. All runs go through one rayon pool.
-use crate::csv::CsvSink;
-use crate::deployed::{self, Finished, Refused};
-use crate::figures::{self, Trace};
-use crate::{report, table};
+pub mod deployed;
+pub mod figures;
+pub mod real_sensors;
+pub mod report;
+pub mod table;
+
+use crate::simulate::csv::CsvSink;
+use deployed::{Finished, Refused};
+use figures::Trace;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::style::RGBColor;
 use rayon::prelude::*;
@@ -245,7 +250,7 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     let started = std::time::Instant::now();
     let mut results = run_all(&base, &jobs, Some((&opts.out, opts.csv_interval)), &bar)?;
     bar.set_prefix("strato paper: with real sensors");
-    let sensors = crate::real_sensors::run(&base);
+    let sensors = real_sensors::run(&base);
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
@@ -281,7 +286,7 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     sweep.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
     figs.push((file.to_string(), caption.to_string()));
     let deployed_file = file;
-    let (file, caption) = crate::real_sensors::FIGURE;
+    let (file, caption) = real_sensors::FIGURE;
     sensors.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
     figs.push((file.to_string(), caption.to_string()));
     let report_path = opts.out.join("report.html");

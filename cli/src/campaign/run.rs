@@ -6,7 +6,7 @@
 //! and row. An external runner (the Dask client) uses the same pieces: `prepare`, `rows` for its
 //! chunks, `finish`.
 use crate::campaign::{CampaignConfig, Case};
-use crate::cosim::FmuPair;
+use crate::fmi::cosim::FmuPair;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -188,7 +188,7 @@ pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
             r.push(format!("{}", m.rms_att));
             r.push(fmt_opt(m.settle_1m));
             r.push(fmt_opt(m.settle_0p1m));
-            r.extend(crate::table::input_groups(m).iter().map(|v| format!("{v}")));
+            r.extend(crate::paper::table::input_groups(m).iter().map(|v| format!("{v}")));
         }
         None => r.extend(std::iter::repeat(String::new()).take(METRIC_COLUMNS.len() - 1)),
     }

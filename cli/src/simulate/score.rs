@@ -220,7 +220,7 @@ mod tests {
             let dir = std::env::temp_dir().join(format!("strato-score-test-{}", std::process::id()));
             std::fs::create_dir_all(&dir).unwrap();
             let path = dir.join(format!("{}.csv", measurement.name()));
-            let mut sink = crate::csv::CsvSink::create(&path, 1, s.dt).unwrap();
+            let mut sink = crate::simulate::csv::CsvSink::create(&path, 1, s.dt).unwrap();
             let mut sim = Simulation::new(&s).unwrap();
             let want = sim.run(|x| sink.push(x).unwrap()).unwrap();
             sink.finish(&sim).unwrap();

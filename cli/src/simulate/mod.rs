@@ -1,5 +1,8 @@
 //! `strato simulate`: one closed-loop run, its metrics as text or as one JSON object.
-use crate::csv::CsvSink;
+pub mod csv;
+pub mod score;
+
+use csv::CsvSink;
 use std::path::Path;
 use std::process::ExitCode;
 use strato_core::{Law, Measurement, Metrics, ObserverKind, Preset, Scenario, Simulation, StepError};
@@ -219,7 +222,7 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
             Measurement::Sampled => match s.controller.observer {
                 ObserverKind::Eso => "the paper's ESO".to_string(),
                 ObserverKind::Discrete => {
-                    format!("discrete observer, omega_o = {}", crate::deployed::omega_text(&s.controller.omega_o))
+                    format!("discrete observer, omega_o = {}", crate::paper::deployed::omega_text(&s.controller.omega_o))
                 }
             },
         };

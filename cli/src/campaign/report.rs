@@ -2,7 +2,7 @@
 //! percentiles of each metric, the worst cases with their seeds) and its HTML report with
 //! histograms and scatter plots (plotters SVG).
 use crate::campaign::{CampaignConfig, Setup};
-use crate::campaign_run::METRIC_COLUMNS;
+use crate::campaign::run::METRIC_COLUMNS;
 use plotters::prelude::*;
 use std::path::Path;
 
