@@ -13,6 +13,12 @@
 //! of the recursion, so about 60 iterations reach any horizon a run can have), with fixed-size
 //! 3x3 matrices: no allocation, and only +, -, *, / so every target gets the same bits.
 use crate::{Matrix3, Vector3};
+use nalgebra::SMatrix;
+
+/// A 4x4 matrix (the ramp disturbance model).
+pub type Matrix4 = nalgebra::Matrix4<f64>;
+/// A 4-vector (the ramp model's gains).
+pub type Vector4 = nalgebra::Vector4<f64>;
 
 /// The most doubling iterations (a horizon of 2^64 samples: the recursion has converged long
 /// before, at any noise and any T the parameter table allows).
@@ -31,16 +37,22 @@ pub fn model(t: f64, q: f64) -> (Matrix3, Matrix3) {
 /// The a-priori covariance P- at the fixed point of the recursion, or None when the doubling
 /// fails (a non-finite or singular intermediate; not reached for sigma, q, T > 0 and finite).
 pub fn steady_state_prior(t: f64, sigma: f64, q: f64) -> Option<Matrix3> {
+    let (f, qm) = model(t, q);
+    doubling(&f, &qm, sigma)
+}
+
+/// The fixed point P- of P- = F P F^T + Q with the scalar measurement of the first state at
+/// noise std sigma, for any model size N (the constant and the ramp disturbance models).
+fn doubling<const N: usize>(f: &SMatrix<f64, N, N>, qm: &SMatrix<f64, N, N>, sigma: f64) -> Option<SMatrix<f64, N, N>> {
     // Doubling for X = F X F^T - F X H^T (H X H^T + r)^-1 H X F^T + Q (the filter's Riccati
     // equation): A_0 = F^T, G_0 = H^T H / r, H_0 = Q; W = I + G H;
     // A' = A W^-1 A, G' = G + A W^-1 G A^T, H' = H + A^T H W^-1 A; H_k -> X.
-    let (f, qm) = model(t, q);
     let mut a = f.transpose();
-    let mut g = Matrix3::zeros();
+    let mut g = SMatrix::<f64, N, N>::zeros();
     g[(0, 0)] = 1.0 / (sigma * sigma);
-    let mut h = qm;
+    let mut h = *qm;
     for _ in 0..MAX_DOUBLINGS {
-        let w_inv = (Matrix3::identity() + g * h).try_inverse()?;
+        let w_inv = (SMatrix::<f64, N, N>::identity() + g * h).try_inverse()?;
         let a_w = a * w_inv;
         let h_next = h + a.transpose() * h * w_inv * a;
         let g_next = g + a_w * g * a.transpose();
@@ -75,6 +87,82 @@ pub fn error_transition(t: f64, k: &Vector3) -> Matrix3 {
     let mut ikh = Matrix3::identity();
     ikh.set_column(0, &(Vector3::new(1.0, 0.0, 0.0) - k));
     ikh * a
+}
+
+/// The ramp disturbance model over a sample T (docs/control.md, "Ramp disturbance model"):
+/// state (x1, x2, D, D_dot), D_dot a Wiener process of intensity q_r^2, so
+/// A = [[1, T, T^2/2, T^3/6], [0, 1, T, T^2/2], [0, 0, 1, T], [0, 0, 0, 1]] and
+/// Q_ij = q_r^2 T^(a+b+1) / (a! b! (a+b+1)) with a = 3 - i, b = 3 - j (i, j from 0).
+pub fn ramp_model(t: f64, q: f64) -> (Matrix4, Matrix4) {
+    let p =
+        [1.0, t, t * t, t * t * t, t * t * t * t, t * t * t * t * t, t * t * t * t * t * t, t * t * t * t * t * t * t];
+    let fact = [1.0, 1.0, 2.0, 6.0];
+    let a = Matrix4::from_fn(|i, j| if j >= i { p[j - i] / fact[j - i] } else { 0.0 });
+    let qm = Matrix4::from_fn(|i, j| {
+        let (a, b) = (3 - i, 3 - j);
+        q * q * p[a + b + 1] / (fact[a] * fact[b] * (a + b + 1) as f64)
+    });
+    (a, qm)
+}
+
+/// The steady-state gains (L1, L2, L3, L4) of the ramp model at sample time T, noise std sigma
+/// and disturbance rate change q_r; None when the Riccati solution fails.
+pub fn ramp_steady_state_gain(t: f64, sigma: f64, q: f64) -> Option<Vector4> {
+    let (f, qm) = ramp_model(t, q);
+    let p = doubling(&f, &qm, sigma)?;
+    let k = p.column(0) / (p[(0, 0)] + sigma * sigma);
+    k.iter().all(|x| x.is_finite()).then_some(k)
+}
+
+/// The ramp model's error system e+ = (I - K H) A e+ for gains k over T.
+pub fn ramp_error_transition(t: f64, k: &Vector4) -> Matrix4 {
+    let (a, _) = ramp_model(t, 0.0);
+    let mut ikh = Matrix4::identity();
+    ikh.set_column(0, &(Vector4::new(1.0, 0.0, 0.0, 0.0) - k));
+    ikh * a
+}
+
+/// The four eigenvalues of a 4x4 real matrix: its characteristic polynomial by the
+/// Faddeev-LeVerrier recursion, its roots by Durand-Kerner iteration (complex +, -, *, / only,
+/// a fixed number of sweeps: the same bits on every target), sorted by magnitude, largest first.
+pub fn eigenvalues4(m: &Matrix4) -> [Pole; 4] {
+    // z^4 + c[3] z^3 + c[2] z^2 + c[1] z + c[0].
+    let mut c = [0.0; 4];
+    let (mut mk, mut previous) = (Matrix4::zeros(), 1.0);
+    for k in 1..=4 {
+        mk = m * mk + Matrix4::identity() * previous;
+        previous = -(m * mk).trace() / k as f64;
+        c[4 - k] = previous;
+    }
+    let eval = |z: (f64, f64)| {
+        let mut v = (1.0, 0.0);
+        for &ck in c.iter().rev() {
+            v = (v.0 * z.0 - v.1 * z.1 + ck, v.0 * z.1 + v.1 * z.0);
+        }
+        v
+    };
+    // Distinct complex starting points on a circle of radius above every root (|z| <= 1 +
+    // max |c|, Cauchy's bound), not on the real axis.
+    let r = 1.0 + c.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let mut z = [(0.4 * r, 0.9 * r), (-0.9 * r, 0.4 * r), (-0.4 * r, -0.9 * r), (0.9 * r, -0.4 * r)];
+    for _ in 0..500 {
+        for i in 0..4 {
+            let mut den = (1.0, 0.0);
+            for j in (0..4).filter(|&j| j != i) {
+                let d = (z[i].0 - z[j].0, z[i].1 - z[j].1);
+                den = (den.0 * d.0 - den.1 * d.1, den.0 * d.1 + den.1 * d.0);
+            }
+            let num = eval(z[i]);
+            let n2 = den.0 * den.0 + den.1 * den.1;
+            if n2 > 0.0 {
+                z[i].0 -= (num.0 * den.0 + num.1 * den.1) / n2;
+                z[i].1 -= (num.1 * den.0 - num.0 * den.1) / n2;
+            }
+        }
+    }
+    let mut poles = z.map(|(re, im)| Pole { re, im });
+    poles.sort_by(|a, b| b.magnitude().partial_cmp(&a.magnitude()).unwrap_or(core::cmp::Ordering::Equal));
+    poles
 }
 
 /// A discrete pole z = re + i im of the observer's error system.
@@ -234,6 +322,72 @@ mod tests {
                 "{s:?} vs Butterworth radius {w}"
             );
         }
+    }
+
+    /// The ramp model's recursion iterated from P = 0 (its definition).
+    fn iterate_ramp(t: f64, sigma: f64, q: f64) -> Vector4 {
+        let (a, qm) = ramp_model(t, q);
+        let mut p = Matrix4::zeros();
+        let mut k = Vector4::zeros();
+        for _ in 0..5_000_000 {
+            let prior = a * p * a.transpose() + qm;
+            let k_next = prior.column(0) / (prior[(0, 0)] + sigma * sigma);
+            let mut ikh = Matrix4::identity();
+            ikh.set_column(0, &(Vector4::new(1.0, 0.0, 0.0, 0.0) - k_next));
+            p = ikh * prior;
+            let done = (k_next - k).abs().max() <= 1e-14 * k_next.abs().max();
+            k = k_next;
+            if done {
+                break;
+            }
+        }
+        k
+    }
+
+    #[test]
+    fn ramp_doubling_equals_the_iterated_recursion() {
+        // The same uniqueness argument as for the constant model: (A, H) observable, Q > 0.
+        for (t, sigma, q) in
+            [(0.01, 0.02, 2e-3), (0.01, 0.4, 2e-3), (0.1, 2.5, 2e-3), (0.01, 0.0035, 4e-5), (1.0, 1.0, 0.1)]
+        {
+            let fast = ramp_steady_state_gain(t, sigma, q).unwrap();
+            let slow = iterate_ramp(t, sigma, q);
+            for i in 0..4 {
+                assert!((fast[i] / slow[i] - 1.0).abs() < 1e-8, "T {t} sigma {sigma} q {q}: {fast} vs {slow}");
+            }
+        }
+    }
+
+    #[test]
+    fn ramp_model_integrates_a_constant_rate_exactly() {
+        // A's columns are the Taylor coefficients of a ramp in D: x1(T) = x1 + T x2 + T^2/2 D +
+        // T^3/6 D_dot exactly, and Q is the covariance one sample of white D_ddot adds (its
+        // (4, 4) entry q^2 T, its (1, 1) entry q^2 T^7 / 252).
+        let (a, qm) = ramp_model(0.5, 2.0);
+        let x = a * Vector4::new(1.0, 2.0, 3.0, 4.0);
+        assert!((x[0] - (1.0 + 0.5 * 2.0 + 0.125 * 3.0 + 0.125 / 6.0 * 4.0)).abs() < 1e-15);
+        assert!((x[3] - 4.0).abs() < 1e-15 && (x[2] - (3.0 + 0.5 * 4.0)).abs() < 1e-15);
+        assert!((qm[(3, 3)] - 4.0 * 0.5).abs() < 1e-15);
+        assert!((qm[(0, 0)] - 4.0 * libm::pow(0.5, 7.0) / 252.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn eigenvalues4_finds_known_roots() {
+        // A block-diagonal matrix with eigenvalues 0.9, 0.2 and 0.5 +- 0.5i; and the ramp
+        // model's error system inside the unit circle (the steady-state filter is stable).
+        let mut m = Matrix4::zeros();
+        m[(0, 0)] = 0.9;
+        m[(1, 1)] = 0.2;
+        m[(2, 2)] = 0.5;
+        m[(2, 3)] = -0.5;
+        m[(3, 2)] = 0.5;
+        m[(3, 3)] = 0.5;
+        let e = eigenvalues4(&m);
+        assert!((e[0].re - 0.9).abs() < 1e-12 && e[0].im.abs() < 1e-12, "{e:?}");
+        assert!((e[1].re - 0.5).abs() < 1e-12 && (e[1].im.abs() - 0.5).abs() < 1e-12, "{e:?}");
+        assert!((e[3].re - 0.2).abs() < 1e-12, "{e:?}");
+        let k = ramp_steady_state_gain(0.01, 0.02, 2e-3).unwrap();
+        assert!(eigenvalues4(&ramp_error_transition(0.01, &k)).iter().all(|p| p.magnitude() < 1.0));
     }
 
     #[test]
