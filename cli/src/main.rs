@@ -1,5 +1,9 @@
-//! `strato`: the paper's run, single scenarios, scenario files and robustness campaigns.
+//! `strato`: the paper's run, single scenarios, scenario files, robustness campaigns and tuning.
+//! This file is the command line only: clap's definitions and the dispatch to each command's
+//! module, whose result goes through the CLI's one exit mapping ([`exit`]).
+mod args;
 mod campaign;
+mod exit;
 mod fmi;
 mod paper;
 mod scenario_file;
@@ -7,110 +11,30 @@ mod simulate;
 mod tune;
 
 // The paths fmi/cosim.rs names (another change rewrites that file; the move left it as it was).
-use campaign::run as campaign_run;
+use campaign::stepper as campaign_run;
 use fmi::fmi2;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use args::{parse_omega_o, LawArg, MeasurementArg, ObserverArg, PresetArg};
+use clap::{Parser, Subcommand};
+use exit::{emit, refused, Failure};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// The exit status of every command, for `--help`.
+const EXIT_STATUS: &str = "Exit status: 0 done; 1 the input was accepted but running or writing failed; \
+                           2 the input was refused (a file, a flag, a value, a scenario core will not run \
+                           to the end), nothing written but what the message says.";
 
 #[derive(Parser)]
 #[command(
     name = "strato",
     version,
-    about = "Robust trajectory-tracking control of stratospheric airships (BNFTSMC + ESO)"
+    about = "Robust trajectory-tracking control of stratospheric airships (BNFTSMC + ESO)",
+    after_help = EXIT_STATUS
 )]
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum LawArg {
-    Bnftsmc,
-    Bsmc,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum PresetArg {
-    Strato80,
-    Haa230,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum MeasurementArg {
-    Continuous,
-    Sampled,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ObserverArg {
-    /// The paper's continuous-time ESO integrated over each held sample.
-    Eso,
-    /// The discrete-time ESO (the default of sampled runs).
-    Discrete,
-}
-
-impl ObserverArg {
-    fn kind(self) -> strato_core::ObserverKind {
-        match self {
-            ObserverArg::Eso => strato_core::ObserverKind::Eso,
-            ObserverArg::Discrete => strato_core::ObserverKind::Discrete,
-        }
-    }
-}
-
-/// `--omega-o`: one number for all six channels, or six comma-separated ones (x, y, z, phi,
-/// theta, psi). Only the syntax is checked here; the range (> 0) is the scenario's check, so the
-/// message is the same as for the file key.
-fn parse_omega_o(text: &str) -> Result<[f64; 6], String> {
-    let bad = || format!("`{text}`: expected one number or six comma-separated numbers [rad/s]");
-    let v: Vec<f64> = text.split(',').map(|p| p.trim().parse::<f64>().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    match v.len() {
-        1 => Ok([v[0]; 6]),
-        6 => Ok([v[0], v[1], v[2], v[3], v[4], v[5]]),
-        _ => Err(bad()),
-    }
-}
-
-/// The case indices of `--cases`.
-#[derive(Clone)]
-struct CaseList(Vec<u64>);
-
-/// `--cases`: comma-separated indices and half-open ranges `I..J`.
-fn parse_cases(text: &str) -> Result<CaseList, String> {
-    let bad = |p: &str| format!("`{p}`: expected an index or a range I..J (I < J), comma-separated");
-    let mut v = Vec::new();
-    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        match part.split_once("..") {
-            Some((a, b)) => {
-                let (a, b) = (a.parse::<u64>().map_err(|_| bad(part))?, b.parse::<u64>().map_err(|_| bad(part))?);
-                if a >= b {
-                    return Err(bad(part));
-                }
-                v.extend(a..b);
-            }
-            None => v.push(part.parse::<u64>().map_err(|_| bad(part))?),
-        }
-    }
-    Ok(CaseList(v))
-}
-
-/// Indices as `I..J` ranges, one per line.
-fn ranges(indices: &[u64]) -> String {
-    let mut out = String::new();
-    let mut k = 0;
-    while k < indices.len() {
-        let start = indices[k];
-        let mut end = start + 1;
-        while k + 1 < indices.len() && indices[k + 1] == end {
-            end += 1;
-            k += 1;
-        }
-        out += &format!("{start}..{end}\n");
-        k += 1;
-    }
-    out
 }
 
 // The doc comments are clap's help text, where units are written as `[s]`, not as links.
@@ -180,68 +104,7 @@ enum Command {
         case: Option<u64>,
     },
     /// A Monte Carlo robustness campaign over a campaign file.
-    Campaign {
-        /// Campaign file (TOML; see `strato campaign --print-example`).
-        config: Option<PathBuf>,
-        /// Number of cases (overrides the file).
-        #[arg(long)]
-        runs: Option<u64>,
-        /// Campaign seed (overrides the file).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Output folder (cases.csv, summary.txt, report.html).
-        #[arg(long, default_value = "out/campaign")]
-        out: PathBuf,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Observer of every sampled case (overrides the file's; the cases draw the same values).
-        #[arg(long, value_enum)]
-        observer: Option<ObserverArg>,
-        /// Discrete-observer bandwidth of every case [rad/s]: one number or six comma-separated.
-        #[arg(long, value_name = "W", value_parser = parse_omega_o, allow_negative_numbers = true)]
-        omega_o: Option<[f64; 6]>,
-        /// Print an example campaign file.
-        #[arg(long)]
-        print_example: bool,
-        /// Print the drawn cases as JSON lines (for external runners) and exit.
-        #[arg(long)]
-        plan: bool,
-        /// Only these cases (with --rows-only): indices and half-open ranges, e.g. `0..8,10,12..16`.
-        #[arg(long, value_name = "LIST", value_parser = parse_cases, requires = "rows_only")]
-        cases: Option<CaseList>,
-        /// Print the CSV rows of the cases (all, or --cases) to stdout in case order, without a
-        /// header, and write no file (what a Dask task runs).
-        #[arg(long)]
-        rows_only: bool,
-        /// Open OUT/cases.csv for an external runner: check it holds this campaign, keep its
-        /// complete rows, print the cases still to run (one `I..J` range per line) and exit.
-        #[arg(long, conflicts_with_all = ["rows_only", "report_only", "plan"])]
-        todo: bool,
-        /// Close OUT/cases.csv written by an external runner: every case must be there; rewrite it
-        /// in case order, write summary.txt and report.html.
-        #[arg(long, conflicts_with_all = ["rows_only", "plan"])]
-        report_only: bool,
-        /// With --report-only: cases the external runner ran, for the throughput line.
-        #[arg(long, requires = "report_only", value_name = "N")]
-        ran: Option<usize>,
-        /// With --report-only: wall time of those cases [s].
-        #[arg(long, requires = "ran", value_name = "SECONDS")]
-        elapsed: Option<f64>,
-        /// With --report-only: what ran them, for the throughput line (e.g. "2 Dask workers").
-        #[arg(long, requires = "ran", value_name = "TEXT")]
-        runner: Option<String>,
-        /// FMU mode: the controller FMU (StratoController.fmu) against --plant-fmu.
-        #[arg(long, value_name = "FMU", requires = "plant_fmu")]
-        controller_fmu: Option<PathBuf>,
-        /// FMU mode: a co-simulation plant FMU with the six x1 outputs and six force/torque inputs.
-        #[arg(long, value_name = "FMU", requires = "controller_fmu")]
-        plant_fmu: Option<PathBuf>,
-        /// FMU mode: TOML table mapping the packaged airship's variable names to the plant's
-        /// (e.g. `x = "pos_north"`, `"u.Fx" = "thrust_x"`).
-        #[arg(long, value_name = "FILE", requires = "plant_fmu")]
-        plant_names: Option<PathBuf>,
-    },
+    Campaign(campaign::command::CampaignArgs),
     /// Tune one law's gains on a campaign file (CMA-ES with restarts; docs/scenario.md, "Tuning").
     Tune(tune::TuneArgs),
     /// Core's metrics of a closed loop run elsewhere, from its trace (a CSV: t, h, e1 and sat(u)
@@ -263,293 +126,100 @@ enum Command {
     },
 }
 
-/// Prints to stdout; a closed pipe (`| head`) is not an error.
-fn emit(text: &str) {
-    use std::io::Write;
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+impl Command {
+    /// The name in messages (`strato NAME: ...`).
+    fn name(&self) -> &'static str {
+        match self {
+            Command::Paper { .. } => "paper",
+            Command::Simulate { .. } => "simulate",
+            Command::Campaign(_) => "campaign",
+            Command::Tune(_) => "tune",
+            Command::Score { .. } => "score",
+            Command::Scenario { .. } => "scenario",
+        }
+    }
+}
+
+/// `strato simulate`: the scenario (a file, a campaign case or the paper's) with the flags applied.
+fn simulate(
+    scenario: Option<PathBuf>,
+    case: Option<u64>,
+    opts: simulate::Overrides,
+    json: bool,
+    csv: Option<PathBuf>,
+) -> Result<(), Failure> {
+    let base = match (case, scenario.as_deref()) {
+        (Some(seed), Some(file)) => Some(refused(campaign::load(file))?.case_from_seed(0, seed).scenario),
+        (Some(_), None) => return Err(Failure::Refused("--case needs the campaign file as SCENARIO".into())),
+        // Validated with the flags applied: `--measurement sampled` makes a file with sensor
+        // rates valid as run.
+        (None, Some(file)) => Some(refused(scenario_file::read(file).and_then(|s| {
+            let mut run = s;
+            opts.apply(&mut run);
+            run.validate().map_err(|e| scenario_file::ScenarioError(format!("{}: {e}", file.display())))?;
+            Ok(s)
+        }))?),
+        (None, None) => None,
+    };
+    simulate::run(base.unwrap_or_default(), &opts, json, csv.as_deref())
+}
+
+/// `strato score`.
+fn score(trace: Option<PathBuf>) -> Result<(), Failure> {
+    use std::io::Read;
+    let (text, origin) = match trace.as_deref().filter(|p| p.as_os_str() != "-") {
+        Some(p) => (std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display())), p.display().to_string()),
+        None => {
+            let mut t = String::new();
+            (std::io::stdin().read_to_string(&mut t).map(|_| t).map_err(|e| e.to_string()), "stdin".into())
+        }
+    };
+    let m = refused(text.and_then(|t| simulate::score::score(&t, &origin)))?;
+    emit(&format!("{}\n", simulate::json(&m)));
+    Ok(())
+}
+
+/// `strato scenario`.
+fn scenario(print_default: bool, check: Option<PathBuf>) -> Result<(), Failure> {
+    if let Some(path) = check {
+        refused(scenario_file::load(&path))?;
+    } else if print_default {
+        emit(&scenario_file::default_toml());
+    } else {
+        return Err(Failure::Refused("nothing to do (try --print-default)".into()));
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    let name = cli.command.name();
+    let result = match cli.command {
         Command::Paper { duration, dt, out, csv_interval, full_traces, observer, omega_o } => {
             let csv_interval = if full_traces { 0.0 } else { csv_interval };
             let observers = match observer {
                 Some(o) => vec![o.kind()],
                 None => vec![strato_core::ObserverKind::Discrete, strato_core::ObserverKind::Eso],
             };
-            match paper::run(&paper::PaperOptions { duration, dt, out, csv_interval, observers, omega_o }) {
-                Ok(text) => {
-                    emit(&text);
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("strato paper: {e}");
-                    ExitCode::from(2)
-                }
-            }
+            refused(paper::run(&paper::PaperOptions { duration, dt, out, csv_interval, observers, omega_o }))
+                .map(|t| emit(&t))
         }
         Command::Simulate { scenario, law, preset, measurement, observer, omega_o, duration, dt, json, csv, case } => {
             let opts = simulate::Overrides {
-                law: law.map(|l| match l {
-                    LawArg::Bnftsmc => strato_core::Law::Bnftsmc,
-                    LawArg::Bsmc => strato_core::Law::Bsmc,
-                }),
-                preset: preset.map(|p| match p {
-                    PresetArg::Strato80 => strato_core::Preset::Strato80,
-                    PresetArg::Haa230 => strato_core::Preset::Haa230,
-                }),
-                measurement: measurement.map(|m| match m {
-                    MeasurementArg::Continuous => strato_core::Measurement::Continuous,
-                    MeasurementArg::Sampled => strato_core::Measurement::Sampled,
-                }),
+                law: law.map(LawArg::law),
+                preset: preset.map(PresetArg::preset),
+                measurement: measurement.map(MeasurementArg::measurement),
                 observer: observer.map(ObserverArg::kind),
                 omega_o,
                 duration,
                 dt,
             };
-            let base = match (case, scenario.as_deref()) {
-                (Some(seed), Some(file)) => match campaign::load(file) {
-                    Ok(c) => Some(c.case_from_seed(0, seed).scenario),
-                    Err(e) => {
-                        eprintln!("strato: {e}");
-                        return ExitCode::from(2);
-                    }
-                },
-                (Some(_), None) => {
-                    eprintln!("strato: --case needs the campaign file as SCENARIO");
-                    return ExitCode::from(2);
-                }
-                // Validated with the flags applied: `--measurement sampled` makes a file with sensor
-                // rates valid as run.
-                (None, Some(file)) => match scenario_file::read(file).and_then(|s| {
-                    let mut run = s;
-                    opts.apply(&mut run);
-                    run.validate().map_err(|e| scenario_file::ScenarioError(format!("{}: {e}", file.display())))?;
-                    Ok(s)
-                }) {
-                    Ok(s) => Some(s),
-                    Err(e) => {
-                        eprintln!("strato: {e}");
-                        return ExitCode::from(2);
-                    }
-                },
-                (None, None) => None,
-            };
-            simulate::run(base.unwrap_or_default(), &opts, json, csv.as_deref())
+            simulate(scenario, case, opts, json, csv)
         }
-        Command::Campaign {
-            config,
-            runs,
-            seed,
-            out,
-            jobs,
-            observer,
-            omega_o,
-            print_example,
-            plan,
-            cases,
-            rows_only,
-            todo,
-            report_only,
-            ran,
-            elapsed,
-            runner,
-            controller_fmu,
-            plant_fmu,
-            plant_names,
-        } => {
-            if print_example {
-                emit(include_str!("../campaign-example.toml"));
-                return ExitCode::SUCCESS;
-            }
-            let mut cfg = match config.as_deref().map(campaign::load) {
-                Some(Ok(c)) => c,
-                Some(Err(e)) => {
-                    eprintln!("strato: {e}");
-                    return ExitCode::from(2);
-                }
-                None => {
-                    eprintln!("strato campaign: needs a campaign file (try --print-example)");
-                    return ExitCode::from(2);
-                }
-            };
-            cfg.runs = runs.unwrap_or(cfg.runs);
-            cfg.seed = seed.unwrap_or(cfg.seed);
-            cfg.override_controller(observer.map(ObserverArg::kind), omega_o);
-            if let Err(e) = cfg.validate() {
-                eprintln!("strato campaign: {e}");
-                return ExitCode::from(2);
-            }
-            if plan {
-                use std::io::Write;
-                let mut out = std::io::stdout().lock();
-                for i in 0..cfg.runs {
-                    // A closed pipe (`| head`) ends the listing quietly.
-                    if writeln!(out, "{}", campaign::plan_line(&cfg, &cfg.case(i))).is_err() {
-                        break;
-                    }
-                }
-                return ExitCode::SUCCESS;
-            }
-            let fmus = match (&controller_fmu, &plant_fmu) {
-                (Some(c), Some(p)) => match fmi::cosim::FmuPair::load(c, p, plant_names.as_deref()) {
-                    Ok(pair) => Some(pair),
-                    Err(e) => {
-                        eprintln!("strato campaign: {e}");
-                        return ExitCode::from(2);
-                    }
-                },
-                _ => None,
-            };
-            let indices: Vec<u64> = match cases.map(|c| c.0) {
-                Some(list) => {
-                    if let Some(i) = list.iter().find(|i| **i >= cfg.runs) {
-                        eprintln!(
-                            "strato campaign: invalid --cases: case {i} is beyond the campaign (runs = {})",
-                            cfg.runs
-                        );
-                        return ExitCode::from(2);
-                    }
-                    list
-                }
-                None => (0..cfg.runs).collect(),
-            };
-            // FMU mode refuses the campaign before anything runs if a case cannot be expressed.
-            if let Some(pair) = &fmus {
-                if !report_only {
-                    let refused: Vec<(u64, Vec<String>)> = indices
-                        .iter()
-                        .map(|&i| (i, pair.refusal(&cfg.case(i))))
-                        .filter(|(_, why)| !why.is_empty())
-                        .collect();
-                    if let Some((i, why)) = refused.first() {
-                        eprintln!(
-                            "strato campaign: case {i} cannot run in FMU mode: {} ({} of {} cases)",
-                            why.join("; "),
-                            refused.len(),
-                            indices.len()
-                        );
-                        return ExitCode::from(2);
-                    }
-                }
-            }
-            if rows_only {
-                return match campaign::run::rows(&cfg, &indices, jobs, fmus.as_ref()) {
-                    Ok(rows) => {
-                        let text: String = rows.iter().map(|r| r.join(",") + "\n").collect();
-                        emit(&text);
-                        ExitCode::SUCCESS
-                    }
-                    Err(e) => {
-                        eprintln!("strato campaign: {e}");
-                        ExitCode::from(1)
-                    }
-                };
-            }
-            if let Err(e) = std::fs::create_dir_all(&out) {
-                eprintln!("strato: {}: {e}", out.display());
-                return ExitCode::from(2);
-            }
-            let csv = out.join("cases.csv");
-            if todo {
-                return match campaign::run::prepare(&cfg, &csv, fmus.as_ref()) {
-                    Ok((_, todo)) => {
-                        emit(&ranges(&todo));
-                        ExitCode::SUCCESS
-                    }
-                    Err(e) => {
-                        eprintln!("strato campaign: {e}");
-                        ExitCode::from(2)
-                    }
-                };
-            }
-            let started = std::time::Instant::now();
-            let (rows, speed) = if report_only {
-                match campaign::run::finish(&cfg, &csv, fmus.as_ref()) {
-                    Ok(rows) => {
-                        let speed = ran.map(|cases| campaign::report::Throughput {
-                            cases,
-                            seconds: elapsed.unwrap_or(f64::NAN),
-                            on: runner.clone().unwrap_or_else(|| "an external runner".into()),
-                        });
-                        (rows, speed)
-                    }
-                    Err(e) => {
-                        eprintln!("strato campaign: {e}");
-                        return ExitCode::from(2);
-                    }
-                }
-            } else {
-                match campaign::run::run(&cfg, &csv, jobs, true, fmus.as_ref()) {
-                    Ok((rows, ran)) => {
-                        let threads = jobs.map_or_else(rayon::current_num_threads, |j| j.max(1));
-                        let speed = campaign::report::Throughput {
-                            cases: ran,
-                            seconds: started.elapsed().as_secs_f64(),
-                            on: format!("{threads} threads"),
-                        };
-                        (rows, Some(speed))
-                    }
-                    Err(e) => {
-                        eprintln!("strato campaign: {e}");
-                        return ExitCode::from(1);
-                    }
-                }
-            };
-            let header = campaign::run::header(&cfg);
-            let name = config.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
-            let text = campaign::report::summary(&cfg, &name, &header, &rows, speed.as_ref());
-            let write = std::fs::write(out.join("summary.txt"), &text)
-                .map_err(|e| e.to_string())
-                .and_then(|_| campaign::report::write(&out, &cfg, &header, &rows, &text));
-            if let Err(e) = write {
-                eprintln!("strato campaign: {e}");
-                return ExitCode::from(1);
-            }
-            emit(&format!("{text}\nwrote {}, summary.txt and report.html\n", csv.display()));
-            ExitCode::SUCCESS
-        }
+        Command::Campaign(args) => campaign::command::main(args),
         Command::Tune(args) => tune::main(args),
-        Command::Score { trace } => {
-            use std::io::Read;
-            let (text, origin) = match trace.as_deref().filter(|p| p.as_os_str() != "-") {
-                Some(p) => {
-                    (std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display())), p.display().to_string())
-                }
-                None => {
-                    let mut t = String::new();
-                    (std::io::stdin().read_to_string(&mut t).map(|_| t).map_err(|e| e.to_string()), "stdin".into())
-                }
-            };
-            match text.and_then(|t| simulate::score::score(&t, &origin)) {
-                Ok(m) => {
-                    emit(&format!("{}\n", simulate::json(&m)));
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("strato score: {e}");
-                    ExitCode::from(2)
-                }
-            }
-        }
-        Command::Scenario { print_default, check } => {
-            if let Some(path) = check {
-                return match scenario_file::load(&path) {
-                    Ok(_) => ExitCode::SUCCESS,
-                    Err(e) => {
-                        eprintln!("strato: {e}");
-                        ExitCode::from(2)
-                    }
-                };
-            }
-            if print_default {
-                emit(&scenario_file::default_toml());
-                ExitCode::SUCCESS
-            } else {
-                eprintln!("strato scenario: nothing to do (try --print-default)");
-                ExitCode::from(2)
-            }
-        }
-    }
+        Command::Score { trace } => score(trace),
+        Command::Scenario { print_default, check } => scenario(print_default, check),
+    };
+    exit::finish(name, result)
 }

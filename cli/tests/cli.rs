@@ -185,7 +185,7 @@ fn a_diverging_run_exits_2_with_the_reason() {
     // At 5 Hz BNFTSMC's loop is not held between samples and diverges (docs/control.md): core's
     // divergence guard refuses the step, and the user gets that message, not NaN metrics.
     let (err, stdout) = refused(&["simulate", "--measurement", "sampled", "--dt", "0.2", "--json"]);
-    assert!(err.contains("strato: diverged at t = 6.400 s: ") && err.contains("not finite"), "{err}");
+    assert!(err.contains("strato simulate: diverged at t = 6.400 s: ") && err.contains("not finite"), "{err}");
     assert!(!err.contains("diverged: diverged"), "{err}");
     assert!(stdout.is_empty(), "no metrics for a refused run");
     let (_, stdout) = refused(&["simulate", "--measurement", "sampled", "--dt", "0.2"]);

@@ -1,10 +1,12 @@
 //! The summary of a campaign (pass rate overall and per law and controller setup, throughput,
 //! percentiles of each metric, the worst cases with their seeds) and its HTML report with
 //! histograms and scatter plots (plotters SVG).
-use crate::campaign::{CampaignConfig, Setup};
-use crate::campaign::run::METRIC_COLUMNS;
+use super::run::{CaseStatus, METRIC_COLUMNS};
+use super::{CampaignConfig, Setup};
 use plotters::prelude::*;
+use serde::de::{value, Deserialize, IntoDeserializer};
 use std::path::Path;
+use strato_core::{Measurement, ObserverKind};
 
 fn column(rows: &[Vec<String>], header: &[String], name: &str) -> Vec<Option<f64>> {
     let i = header.iter().position(|h| h == name).expect("known column");
@@ -17,6 +19,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// How fast the cases of this invocation ran.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Throughput {
     /// Cases run (not those reused from an earlier, interrupted run).
     pub cases: usize,
@@ -60,13 +63,27 @@ fn pass_rates(header: &[String], rows: &[Vec<String>]) -> String {
         s += &format!(
             "  {:<10}{:<36}{:>7}{:>8}{:>8.1} %\n",
             l,
-            Setup::label(&m, d, &o),
+            setup_label(&m, d, &o),
             n,
             p,
             100.0 * p as f64 / n as f64
         );
     }
     s
+}
+
+/// A CSV field as a core enum by its scenario-file name.
+fn parse<'a, T: Deserialize<'a>>(text: &'a str) -> Option<T> {
+    let d: value::StrDeserializer<'a, value::Error> = text.into_deserializer();
+    T::deserialize(d).ok()
+}
+
+/// The label of a row's setup; fields no run of ours writes are shown as they are.
+fn setup_label(measurement: &str, dt: f64, observer: &str) -> String {
+    match (parse::<Measurement>(measurement), parse::<ObserverKind>(observer)) {
+        (Some(m), Some(o)) => Setup::label(m, dt, o),
+        _ => format!("{measurement} {dt} s, {observer}"),
+    }
 }
 
 /// The text summary.
@@ -79,7 +96,8 @@ pub fn summary(
 ) -> String {
     let status = header.iter().position(|h| h == "status").expect("status");
     let reason = status + 1;
-    let failed = rows.iter().filter(|r| r[status] == "error").count();
+    let status_of = |r: &Vec<String>| CaseStatus::parse(&r[status]);
+    let failed = rows.iter().filter(|r| status_of(r) == Some(CaseStatus::Error)).count();
     let pass = column(rows, header, "pass").iter().filter(|v| **v == Some(1.0)).count();
     let mut s = format!(
         "{} cases, {} ran to the end, {} stopped with an error (divergence, non-finite state, singular attitude)\n\
@@ -128,16 +146,21 @@ pub fn summary(
     let fe = column(rows, header, "final_pos_error");
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by(|&a, &b| {
-        let key =
-            |i: usize| (rows[i][status] != "error", rows[i][status] == "passed", -(fe[i].unwrap_or(f64::INFINITY)));
+        let key = |i: usize| {
+            (
+                status_of(&rows[i]) != Some(CaseStatus::Error),
+                status_of(&rows[i]) == Some(CaseStatus::Passed),
+                -(fe[i].unwrap_or(f64::INFINITY)),
+            )
+        };
         key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal)
     });
     s += "\nworst cases (replay one alone with the command shown):\n";
     for &i in order.iter().take(10) {
         let r = &rows[i];
-        let what = match r[status].as_str() {
-            "passed" => format!("passed, final |zeta_e| = {:.4e} m", fe[i].unwrap_or(f64::NAN)),
-            other => format!("{other}: {}", r[reason]),
+        let what = match status_of(r) {
+            Some(CaseStatus::Passed) => format!("passed, final |zeta_e| = {:.4e} m", fe[i].unwrap_or(f64::NAN)),
+            _ => format!("{}: {}", r[status], r[reason]),
         };
         s += &format!(
             "  case {:>5} seed {:>20}  {}\n      strato simulate {} --case {}\n",

@@ -5,6 +5,7 @@
 //! case runs natively or through the FMUs (cosim.rs), with the same divergence check, criteria
 //! and row. An external runner (the Dask client) uses the same pieces: `prepare`, `rows` for its
 //! chunks, `finish`.
+use super::stepper::Stepper;
 use crate::campaign::{CampaignConfig, Case};
 use crate::fmi::cosim::FmuPair;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -13,7 +14,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 use std::sync::Mutex;
-use strato_core::{Metrics, Simulation, Vector6};
+use strato_core::{Metrics, Simulation};
 
 /// Metric columns of the case CSV, after the drawn values.
 pub const METRIC_COLUMNS: [&str; 17] = [
@@ -47,33 +48,6 @@ pub struct Outcome {
     pub missed: Option<String>,
     /// Whether it met the criteria.
     pub pass: bool,
-}
-
-/// A closed loop a campaign case runs on: core's Simulation, or the FMUs (cosim.rs).
-pub trait Stepper {
-    /// True once the scenario's duration is covered.
-    fn is_finished(&self) -> bool;
-    /// Current time t_k \[s\].
-    fn time(&self) -> f64;
-    /// Up to `n` more steps, passing (t_k, e1_k) of each to `sink`; a refused step says why.
-    fn run_steps(&mut self, n: u64, sink: &mut dyn FnMut(f64, &Vector6)) -> Result<u64, String>;
-    /// The metrics so far, with the current state as the final one.
-    fn metrics(&mut self) -> Result<Metrics, String>;
-}
-
-impl Stepper for Simulation {
-    fn is_finished(&self) -> bool {
-        Simulation::is_finished(self)
-    }
-    fn time(&self) -> f64 {
-        Simulation::time(self)
-    }
-    fn run_steps(&mut self, n: u64, sink: &mut dyn FnMut(f64, &Vector6)) -> Result<u64, String> {
-        Simulation::run_steps(self, n, |s| sink(s.t, &s.e1)).map_err(|e| e.to_string())
-    }
-    fn metrics(&mut self) -> Result<Metrics, String> {
-        Ok(Simulation::metrics(self))
-    }
 }
 
 fn norm3(v: &[f64]) -> f64 {
@@ -153,6 +127,43 @@ pub fn header(cfg: &CampaignConfig) -> Vec<String> {
     h
 }
 
+/// The `status` column of a case row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseStatus {
+    /// Ran to the end and met the criteria.
+    Passed,
+    /// Ran to the end and missed them.
+    Failed,
+    /// Stopped early (divergence, non-finite state, singular attitude, invalid case).
+    Error,
+}
+
+impl CaseStatus {
+    const NAMES: [(CaseStatus, &'static str); 3] =
+        [(CaseStatus::Passed, "passed"), (CaseStatus::Failed, "failed"), (CaseStatus::Error, "error")];
+
+    /// The status of an outcome.
+    pub fn of(o: &Outcome) -> Self {
+        if o.failure.is_some() {
+            CaseStatus::Error
+        } else if o.pass {
+            CaseStatus::Passed
+        } else {
+            CaseStatus::Failed
+        }
+    }
+
+    /// Its text in the CSV.
+    pub fn name(self) -> &'static str {
+        Self::NAMES.iter().find(|n| n.0 == self).map_or("error", |n| n.1)
+    }
+
+    /// From the CSV text (None for anything else).
+    pub fn parse(text: &str) -> Option<Self> {
+        Self::NAMES.iter().find(|n| n.1 == text).map(|n| n.0)
+    }
+}
+
 /// One CSV row (fields already escaped).
 pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
     let s = &case.scenario;
@@ -167,13 +178,7 @@ pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
         observer.into(),
     ];
     r.extend(case.drawn.iter().map(|(_, v)| format!("{v}")));
-    r.push(if o.failure.is_some() {
-        "error".into()
-    } else if o.pass {
-        "passed".into()
-    } else {
-        "failed".into()
-    });
+    r.push(CaseStatus::of(o).name().into());
     r.push(o.failure.clone().or_else(|| o.missed.clone()).unwrap_or_default().replace([',', '\n', '"'], ";"));
     match &o.metrics {
         Some(m) => {
@@ -194,6 +199,29 @@ pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
     }
     r.push(if o.pass { "1".into() } else { "0".into() });
     r
+}
+
+/// One case as a JSON line: what an external runner of its own needs to run it
+/// exactly as the native campaign does, including the CSV columns it must write.
+pub fn plan_line(cfg: &CampaignConfig, case: &Case) -> String {
+    let s = &case.scenario;
+    let drawn: serde_json::Map<String, serde_json::Value> =
+        case.drawn.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+    serde_json::json!({
+        "index": case.index,
+        "seed": case.seed.to_string(),
+        "law": s.controller.law.name(),
+        "measurement": s.measurement.name(),
+        "dt": s.dt,
+        "observer": s.controller_config().observer.name(),
+        "drawn": drawn,
+        "plant": s.plant_params(),
+        "nominal": s.model,
+        "scenario": s,
+        "columns": header(cfg),
+        "criteria": cfg.criteria,
+    })
+    .to_string()
 }
 
 /// Reads the finished rows of an earlier run of the same campaign (same header), by index.

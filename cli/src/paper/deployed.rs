@@ -4,10 +4,11 @@
 //! final position error and the velocity-estimate error against the sample rate, and the
 //! statement of what they show, worded from the numbers of the run (nothing here is hard-coded
 //! about the outcome). A run that core refuses (divergence) is reported as such, never as NaN.
-use crate::paper::RunResult;
+use super::runs::{law_color, Finished, RunResult};
+use crate::simulate::omega_text;
 use plotters::prelude::*;
 use std::path::Path;
-use strato_core::{Law, Metrics, ObserverKind, Scenario, StepError};
+use strato_core::{Law, ObserverKind, Scenario};
 
 /// Sample rates of the sweep \[Hz\] (the figure).
 pub const RATES_HZ: [f64; 10] = [5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0];
@@ -20,25 +21,6 @@ pub const FIGURE: (&str, &str) = (
     "fig18_sample_rate.svg",
     "Fig. 18 (as deployed): final position error and velocity-estimate error against the sample rate",
 );
-
-/// A run that reached the end.
-#[derive(Debug, Clone, Copy)]
-pub struct Finished {
-    /// Its metrics.
-    pub metrics: Metrics,
-    /// RMS over the samples with t >= duration/2 of |x2 - x2_hat| over the three position
-    /// channels [m/s] (x2_hat: the estimate the law used at that sample).
-    pub velocity_error: f64,
-}
-
-/// A run that core refused.
-#[derive(Debug, Clone, Copy)]
-pub struct Refused {
-    /// Time of the refused step \[s\].
-    pub t: f64,
-    /// Why.
-    pub error: StepError,
-}
 
 /// A number read off a finished run.
 type Quantity = fn(&Finished) -> f64;
@@ -67,15 +49,6 @@ fn rate_label(rate: f64) -> String {
         format!("{} kHz", rate / 1000.0)
     } else {
         format!("{rate} Hz")
-    }
-}
-
-/// "20 rad/s" when all six channels agree, else the six values.
-pub fn omega_text(w: &[f64; 6]) -> String {
-    if w.iter().all(|v| *v == w[0]) {
-        format!("{} rad/s", w[0])
-    } else {
-        format!("({}) rad/s", w.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "))
     }
 }
 
@@ -342,7 +315,7 @@ impl Sweep {
                 .light_line_style(WHITE.mix(0.0))
                 .draw()?;
             for (i, &(law, o)) in series.iter().enumerate() {
-                let color = crate::paper::law_color(law);
+                let color = law_color(law);
                 let pts: Vec<(f64, Option<f64>)> = RATES_HZ
                     .iter()
                     .map(|&rate| (rate, self.finished(law, o, rate).map(value).filter(|v| v.is_finite() && *v > 0.0)))
@@ -384,7 +357,7 @@ impl Sweep {
         // The legend, by hand: line style and marker tell the observer, colour the law.
         let mut y = 80;
         for &(law, o) in &series {
-            let color = crate::paper::law_color(law);
+            let color = law_color(law);
             let style = color.stroke_width(2);
             if o == ObserverKind::Eso {
                 for x in [10, 24] {

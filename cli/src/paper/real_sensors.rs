@@ -262,7 +262,7 @@ impl Study {
             .light_line_style(WHITE.mix(0.0))
             .draw()?;
         for law in LAWS {
-            let color = crate::paper::law_color(law);
+            let color = super::runs::law_color(law);
             for gains in GAINS {
                 let pts: Vec<(f64, f64)> = self
                     .curve

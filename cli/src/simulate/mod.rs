@@ -2,9 +2,9 @@
 pub mod csv;
 pub mod score;
 
+use crate::exit::{refused, Failure};
 use csv::CsvSink;
 use std::path::Path;
-use std::process::ExitCode;
 use strato_core::{Law, Measurement, Metrics, ObserverKind, Preset, Scenario, Simulation, StepError};
 
 /// Command-line overrides of the scenario.
@@ -159,33 +159,30 @@ impl ObserverGains {
     }
 }
 
+/// "20 rad/s" when all six channels agree, else the six values.
+pub fn omega_text(w: &[f64; 6]) -> String {
+    if w.iter().all(|v| *v == w[0]) {
+        format!("{} rad/s", w[0])
+    } else {
+        format!("({}) rad/s", w.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "))
+    }
+}
+
 /// The metrics as one JSON object (the keys in the order of docs/scenario.md).
 pub fn json(metrics: &Metrics) -> String {
     serde_json::to_string(&Report::of(metrics)).expect("metrics serialise")
 }
 
-/// Runs one scenario. Exit code 2 for a bad scenario or a run that core refused (divergence,
-/// singular attitude), 1 for an output error.
-pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> ExitCode {
+/// Runs one scenario: refused for a bad scenario, an output file that cannot be created or a
+/// run that core refused (divergence, singular attitude), failed for an output error.
+pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Result<(), Failure> {
     o.apply(&mut s);
-    let mut sim = match Simulation::new(&s) {
-        Ok(sim) => sim,
-        Err(e) => {
-            eprintln!("strato: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let mut sim = refused(Simulation::new(&s))?;
     for n in notes(&sim, o) {
         eprintln!("{n}");
     }
     let mut sink =
-        match csv.map(|p| CsvSink::create(p, 1, s.dt).map_err(|e| format!("{}: {e}", p.display()))).transpose() {
-            Ok(c) => c,
-            Err(e) => {
-                eprintln!("strato: {e}");
-                return ExitCode::from(2);
-            }
-        };
+        refused(csv.map(|p| CsvSink::create(p, 1, s.dt).map_err(|e| format!("{}: {e}", p.display()))).transpose())?;
     let mut io_err = None;
     let result = sim.run(|sample| {
         if let Some(c) = sink.as_mut() {
@@ -200,16 +197,9 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
         }
     }
     if let Some(e) = io_err {
-        eprintln!("strato: csv: {e}");
-        return ExitCode::from(1);
+        return Err(Failure::Failed(format!("csv: {e}")));
     }
-    let metrics = match result {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("strato: {}", refusal(sim.time(), &e));
-            return ExitCode::from(2);
-        }
-    };
+    let metrics = result.map_err(|e| Failure::Refused(refusal(sim.time(), &e)))?;
     // A closed pipe (`| head`) ends the listing quietly.
     use std::io::Write;
     let mut out = std::io::stdout().lock();
@@ -222,7 +212,7 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
             Measurement::Sampled => match s.controller.observer {
                 ObserverKind::Eso => "the paper's ESO".to_string(),
                 ObserverKind::Discrete => {
-                    format!("discrete observer, omega_o = {}", crate::paper::deployed::omega_text(&s.controller.omega_o))
+                    format!("discrete observer, omega_o = {}", omega_text(&s.controller.omega_o))
                 }
             },
         };
@@ -243,5 +233,5 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Ex
             }
         }
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

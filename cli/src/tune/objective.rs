@@ -1,130 +1,38 @@
-//! The `[objective]` table of a campaign file and the value of a candidate: per case, the
+//! The value of a candidate under a campaign's `[objective]` (cli/src/campaign/objective.rs): per case, the
 //! weighted sum of its metrics, plus `failed_penalty` when it misses the campaign's criteria;
 //! a case that stops early (diverged, non-finite, refused) is worth `diverged_penalty` instead.
 //! The candidate's value is the mean over the cases (docs/scenario.md, "Tuning").
+use crate::campaign::objective::{Objective, Term};
 use crate::campaign::CampaignConfig;
-use serde::{Deserialize, Serialize};
+use crate::paper::table::input_groups;
 use strato_core::{Metrics, Scenario, Simulation};
 
-/// Weights of the objective (every one >= 0) and the penalties.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Objective {
-    /// RMS |zeta_e| over t >= criteria.after \[m\].
-    pub rms_position: f64,
-    /// RMS |gamma_e| over t >= criteria.after \[rad\].
-    pub rms_attitude: f64,
-    /// IAE of |zeta_e| over the run \[m s\].
-    pub iae_position: f64,
-    /// IAE of |gamma_e| \[rad s\].
-    pub iae_attitude: f64,
-    /// ITAE of |zeta_e| \[m s^2\].
-    pub itae_position: f64,
-    /// ITAE of |gamma_e| \[rad s^2\].
-    pub itae_attitude: f64,
-    /// ISE of the applied force \[N^2 s\].
-    pub ise_force: f64,
-    /// ISE of the applied torque \[N^2 m^2 s\].
-    pub ise_torque: f64,
-    /// Peak |sat(u)| of the force channels \[N\].
-    pub peak_force: f64,
-    /// Peak |sat(u)| of the torque channels \[N m\].
-    pub peak_torque: f64,
-    /// Total variation per second of the forces, summed over channels \[N/s\] (chattering).
-    pub tv_force: f64,
-    /// Total variation per second of the torques \[N m/s\].
-    pub tv_torque: f64,
-    /// Added for a case that finishes but misses the criteria.
-    pub failed_penalty: f64,
-    /// The value of a case that stops early (and of every case of a refused candidate).
-    pub diverged_penalty: f64,
+/// The value of one case: the weighted sum of its terms (in the table's order), plus the
+/// failure penalty when it missed the criteria; a stopped case is worth the divergence penalty.
+pub fn case_value(o: &Objective, c: &CaseScore) -> f64 {
+    if c.stopped.is_some() {
+        return o.diverged_penalty;
+    }
+    let terms: f64 = Term::ALL.iter().map(|&t| if o.weight(t) == 0.0 { 0.0 } else { o.weight(t) * term(t, c) }).sum();
+    terms + if c.pass { 0.0 } else { o.failed_penalty }
 }
 
-impl Default for Objective {
-    fn default() -> Self {
-        Self {
-            rms_position: 1.0,
-            rms_attitude: 0.0,
-            iae_position: 0.0,
-            iae_attitude: 0.0,
-            itae_position: 0.0,
-            itae_attitude: 0.0,
-            ise_force: 0.0,
-            ise_torque: 0.0,
-            peak_force: 0.0,
-            peak_torque: 0.0,
-            tv_force: 0.0,
-            tv_torque: 0.0,
-            failed_penalty: 10.0,
-            diverged_penalty: 1000.0,
-        }
-    }
-}
-
-/// Names of the weights with their per-case term, in the table's order.
-type Term = (&'static str, fn(&Objective) -> f64, fn(&CaseScore) -> f64);
-const TERMS: [Term; 12] = [
-    ("rms_position", |o| o.rms_position, |c| c.rms_pos),
-    ("rms_attitude", |o| o.rms_attitude, |c| c.rms_att),
-    ("iae_position", |o| o.iae_position, |c| c.metrics.map_or(0.0, |m| m.iae_pos)),
-    ("iae_attitude", |o| o.iae_attitude, |c| c.metrics.map_or(0.0, |m| m.iae_att)),
-    ("itae_position", |o| o.itae_position, |c| c.metrics.map_or(0.0, |m| m.itae_pos)),
-    ("itae_attitude", |o| o.itae_attitude, |c| c.metrics.map_or(0.0, |m| m.itae_att)),
-    ("ise_force", |o| o.ise_force, |c| c.metrics.map_or(0.0, |m| m.ise_force)),
-    ("ise_torque", |o| o.ise_torque, |c| c.metrics.map_or(0.0, |m| m.ise_torque)),
-    ("peak_force", |o| o.peak_force, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[0])),
-    ("peak_torque", |o| o.peak_torque, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[1])),
-    ("tv_force", |o| o.tv_force, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[2])),
-    ("tv_torque", |o| o.tv_torque, |c| c.metrics.map_or(0.0, |m| crate::paper::table::input_groups(&m)[3])),
-];
-
-impl Objective {
-    /// Every weight and penalty finite and >= 0, at least one weight > 0; the error names the key.
-    pub fn validate(&self) -> Result<(), String> {
-        let bad = |k: &str, v: f64| format!("invalid objective.{k} = {v}: allowed a finite number >= 0");
-        for (k, w, _) in TERMS {
-            let v = w(self);
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(bad(k, v));
-            }
-        }
-        for (k, v) in [("failed_penalty", self.failed_penalty), ("diverged_penalty", self.diverged_penalty)] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(bad(k, v));
-            }
-        }
-        if TERMS.iter().all(|(_, w, _)| w(self) == 0.0) {
-            return Err(format!(
-                "invalid objective: every weight is 0; give one of {} a weight > 0",
-                TERMS.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
-            ));
-        }
-        Ok(())
-    }
-
-    /// "1 x RMS |zeta_e| (t >= 60 s) + 10 per failed case + 1000 per diverged case".
-    pub fn describe(&self, after: f64) -> String {
-        let mut parts: Vec<String> = TERMS
-            .iter()
-            .filter(|(_, w, _)| w(self) != 0.0)
-            .map(|(k, w, _)| match *k {
-                "rms_position" => format!("{} x RMS |zeta_e| (t >= {after} s)", w(self)),
-                "rms_attitude" => format!("{} x RMS |gamma_e| (t >= {after} s)", w(self)),
-                _ => format!("{} x {k}", w(self)),
-            })
-            .collect();
-        parts.push(format!("{} per failed case", self.failed_penalty));
-        parts.push(format!("{} per diverged case", self.diverged_penalty));
-        format!("mean over cases of {}", parts.join(" + "))
-    }
-
-    /// The value of one case.
-    pub fn case_value(&self, c: &CaseScore) -> f64 {
-        if c.stopped.is_some() {
-            return self.diverged_penalty;
-        }
-        let terms: f64 = TERMS.iter().map(|(_, w, t)| if w(self) == 0.0 { 0.0 } else { w(self) * t(c) }).sum();
-        terms + if c.pass { 0.0 } else { self.failed_penalty }
+/// A term's value for one case.
+fn term(t: Term, c: &CaseScore) -> f64 {
+    let m = |f: fn(&Metrics) -> f64| c.metrics.as_ref().map_or(0.0, f);
+    match t {
+        Term::RmsPosition => c.rms_pos,
+        Term::RmsAttitude => c.rms_att,
+        Term::IaePosition => m(|m| m.iae_pos),
+        Term::IaeAttitude => m(|m| m.iae_att),
+        Term::ItaePosition => m(|m| m.itae_pos),
+        Term::ItaeAttitude => m(|m| m.itae_att),
+        Term::IseForce => m(|m| m.ise_force),
+        Term::IseTorque => m(|m| m.ise_torque),
+        Term::PeakForce => m(|m| input_groups(m)[0]),
+        Term::PeakTorque => m(|m| input_groups(m)[1]),
+        Term::TvForce => m(|m| input_groups(m)[2]),
+        Term::TvTorque => m(|m| input_groups(m)[3]),
     }
 }
 
@@ -218,7 +126,7 @@ pub fn score(objective: &Objective, cases: &[CaseScore]) -> Score {
             finished.iter().map(|c| f(c)).sum::<f64>() / finished.len() as f64
         }
     };
-    let objective_v = cases.iter().map(|c| objective.case_value(c)).sum::<f64>() / cases.len().max(1) as f64;
+    let objective_v = cases.iter().map(|c| case_value(objective, c)).sum::<f64>() / cases.len().max(1) as f64;
     Score {
         objective: objective_v,
         passed: cases.iter().filter(|c| c.pass).count(),
@@ -265,9 +173,9 @@ mod tests {
         let ok = CaseScore { metrics: None, stopped: None, pass: true, rms_pos: 0.5, rms_att: 0.1 };
         let missed = CaseScore { pass: false, ..ok.clone() };
         let gone = stopped("diverged".into());
-        assert_eq!(o.case_value(&ok), 0.5);
-        assert_eq!(o.case_value(&missed), 10.5);
-        assert_eq!(o.case_value(&gone), 1000.0);
+        assert_eq!(case_value(&o, &ok), 0.5);
+        assert_eq!(case_value(&o, &missed), 10.5);
+        assert_eq!(case_value(&o, &gone), 1000.0);
         let s = score(&o, &[ok, missed, gone]);
         assert_eq!((s.passed, s.stopped, s.cases), (1, 1, 3));
         assert!((s.objective - 1011.0 / 3.0).abs() < 1e-12);

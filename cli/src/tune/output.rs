@@ -3,8 +3,9 @@
 //! SVG). Everything here is a function of the state, so it is the same bytes for any thread
 //! count, resume history or runner.
 use super::objective::{self, Score};
+use super::problem::{tuned_scenario, Tune};
+use super::space::Space;
 use super::state::{Record, State};
-use super::{space::Space, Tune};
 use crate::campaign::Case;
 use plotters::prelude::*;
 use std::path::Path;
@@ -163,7 +164,7 @@ pub fn finish(t: &Tune, state: &State, held: &[Case], out: &Path) -> Result<Stri
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let write = |name: &str, body: &str| std::fs::write(out.join(name), body).map_err(|e| format!("{name}: {e}"));
     write("history.csv", &history_csv(&t.space, &t.base(), &records))?;
-    let scenario = super::tuned_scenario(t, &best.z);
+    let scenario = tuned_scenario(t, &best.z);
     let mut toml = format!(
         "# Tuned by `strato tune {} --law {} --budget {} --seed {}` (IPOP-CMA-ES, {} evaluations over {} cases).\n\
          # Objective: {}.\n\
