@@ -107,7 +107,7 @@ pub use kinematics::Kinematics;
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use params::{ModelParams, Preset};
 pub use plant::{AirData, Plant, PlantState};
-pub use reference::{Helix, Reference, ReferencePoint, ReferenceSource, SampledReference};
+pub use reference::{Helix, Hold, Reference, ReferenceKind, ReferencePoint, ReferenceSource, Route, SampledReference};
 pub use sampled_observer::{Freshness, ObserverKind, SampledObserver, SamplingAdvice};
 pub use saturation::Saturation;
 pub use scenario::{InitialState, Measurement, Scenario};

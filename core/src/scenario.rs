@@ -280,16 +280,7 @@ impl Scenario {
                 return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)").in_section("mismatch"));
             }
         }
-        for (name, v) in [
-            ("radius", self.reference.radius),
-            ("omega", self.reference.omega),
-            ("climb_rate", self.reference.climb_rate),
-            ("altitude", self.reference.altitude),
-        ] {
-            if !v.is_finite() {
-                return Err(ConfigError::new(name, v, "a finite number").in_section("reference"));
-            }
-        }
+        self.reference.validate().map_err(|e| e.in_section("reference"))?;
         self.disturbance.validate()?;
         self.wind.validate()?;
         self.noise.validate()?;

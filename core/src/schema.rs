@@ -195,9 +195,10 @@ macro_rules! code {
     };
 }
 
-/// Codes of the reference source of the FMU and the C ABI (not a scenario key: a scenario
-/// always follows its helix).
-pub const REFERENCE_SOURCE_CODES: &[(i32, &str)] = &[(1, "helix"), (2, "external")];
+/// The first two codes of [`crate::reference::ReferenceKind::CODES`] (helix, external), which the
+/// FMU listed before hold and route; new code reads `ReferenceKind::CODES` (every kind) or
+/// `ReferenceKind::PARAMETRIC` (what a parameter can select).
+pub const REFERENCE_SOURCE_CODES: &[(i32, &str)] = crate::reference::ReferenceKind::CODES.split_at(2).0;
 
 /// Every setting of [`ControllerConfig`] except its nominal model (see [`MODEL`]).
 #[rustfmt::skip] // one entry per line: the line that defines the parameter

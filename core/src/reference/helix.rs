@@ -1,42 +1,13 @@
-//! Desired trajectories x1_d(t) with analytic first and second derivatives: the paper's helix
-//! (docs/scenario.md; paper eqs. 61-62) and a reference sampled by the caller.
+//! The paper's climbing helix (docs/scenario.md, "Reference"; paper eqs. 61-62):
+//! zeta_d = (R sin wt, R cos wt, -c t - h0), phi_d = theta_d = 0, psi_d = atan2(y_d_dot, x_d_dot)
+//! made continuous in time.
+use super::{Reference, ReferencePoint};
+use crate::error::ConfigError;
 use crate::Vector6;
 use libm::{atan2, sincos};
 use serde::{Deserialize, Serialize};
 
-/// x1_d, x1_d_dot and x1_d_ddot at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct ReferencePoint {
-    /// Desired (zeta, gamma).
-    pub pos: Vector6,
-    /// Its first time derivative.
-    pub vel: Vector6,
-    /// Its second time derivative.
-    pub acc: Vector6,
-}
-
-impl ReferencePoint {
-    /// Every component finite.
-    pub fn is_finite(&self) -> bool {
-        crate::all_finite(&self.pos) && crate::all_finite(&self.vel) && crate::all_finite(&self.acc)
-    }
-
-    /// The tracking error e1 = x1 - x1_d, yaw wrapped to [-pi, pi) (docs/control.md).
-    pub fn error_of(&self, x1: &Vector6) -> Vector6 {
-        let mut e1 = x1 - self.pos;
-        e1[5] = crate::wrap_angle(e1[5]);
-        e1
-    }
-}
-
-/// A desired trajectory.
-pub trait Reference {
-    /// The reference at time t \[s\].
-    fn at(&self, t: f64) -> ReferencePoint;
-}
-
-/// The paper's helix: zeta_d = (R sin wt, R cos wt, -c t - h0), phi_d = theta_d = 0,
-/// psi_d = atan2(y_d_dot, x_d_dot) made continuous in time.
+/// The paper's helix.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Helix {
@@ -56,6 +27,24 @@ impl Default for Helix {
     }
 }
 
+impl Helix {
+    /// Every parameter a finite number (any finite helix is followable: a zero radius is a
+    /// vertical climb, a zero rate a straight line); the error names the key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        for (name, v) in [
+            ("radius", self.radius),
+            ("omega", self.omega),
+            ("climb_rate", self.climb_rate),
+            ("altitude", self.altitude),
+        ] {
+            if !v.is_finite() {
+                return Err(ConfigError::new(name, v, "a finite number"));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Reference for Helix {
     fn at(&self, t: f64) -> ReferencePoint {
         let (r, w) = (self.radius, self.omega);
@@ -69,44 +58,6 @@ impl Reference for Helix {
             pos: Vector6::new(r * s, r * c, -self.climb_rate * t - self.altitude, 0.0, 0.0, psi),
             vel: Vector6::new(r * w * c, -r * w * s, -self.climb_rate, 0.0, 0.0, -w),
             acc: Vector6::new(-r * w * w * s, -r * w * w * c, 0.0, 0.0, 0.0, 0.0),
-        }
-    }
-}
-
-/// A reference given point by point by the caller (an FMU input, a C array, a JS object).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct SampledReference {
-    /// The most recent point; held until the caller sets another.
-    pub point: ReferencePoint,
-}
-
-impl Reference for SampledReference {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        self.point
-    }
-}
-
-/// The reference a controller follows.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
-pub enum ReferenceSource {
-    /// The paper's helix (FMU reference_source = 1).
-    Helix(Helix),
-    /// Points given by the caller (FMU reference_source = 2).
-    External(SampledReference),
-}
-
-impl Default for ReferenceSource {
-    fn default() -> Self {
-        ReferenceSource::Helix(Helix::default())
-    }
-}
-
-impl Reference for ReferenceSource {
-    fn at(&self, t: f64) -> ReferencePoint {
-        match self {
-            ReferenceSource::Helix(h) => h.at(t),
-            ReferenceSource::External(s) => s.at(t),
         }
     }
 }
@@ -143,5 +94,13 @@ mod tests {
             let v = h.at(t).vel;
             assert!(crate::wrap_angle(libm::atan2(v[1], v[0]) - h.at(t).pos[5]).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn validate_names_the_non_finite_key() {
+        // A NaN parameter would make every reference point NaN: refused by name.
+        assert!(Helix::default().validate().is_ok());
+        let e = Helix { climb_rate: f64::INFINITY, ..Helix::default() }.validate().unwrap_err();
+        assert_eq!((e.field, e.allowed), ("climb_rate", "a finite number"));
     }
 }
