@@ -120,7 +120,7 @@ pub use model::kinematics::Kinematics;
 pub use model::params::{ModelParams, Preset};
 pub use model::plant::{AirData, Plant, PlantState};
 pub use model::wind::{Wind, WindConfig};
-pub use reference::{Helix, Reference, ReferencePoint, ReferenceSource, SampledReference};
+pub use reference::{Helix, Hold, Reference, ReferenceKind, ReferencePoint, ReferenceSource, Route, SampledReference};
 pub use sensing::sensors::{AttitudeSensor, PositionSensor, Sensors};
 pub use simulation::metrics::{Metrics, MetricsAccumulator};
 pub use simulation::scenario::{InitialState, Measurement, Scenario};

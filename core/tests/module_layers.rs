@@ -3,8 +3,8 @@
 //! controller and the loop on top. This test reads every `core/src/**/*.rs`, collects each file
 //! module's references to other modules of the crate (`use crate::...`, `crate::x::...` in code,
 //! `super::...`, resolved through `pub use` re-exports), and fails naming a cycle if the graph
-//! has one. Comments, string literals and the unit tests at the end of a file (`#[cfg(test)]`)
-//! are not dependencies; the crate root (lib.rs) only declares modules, re-exports and the
+//! has one. Comments, string literals, the unit tests at the end of a file (`#[cfg(test)]`) and
+//! a folder's `pub use` of its own files (its facade) are not dependencies; the crate root (lib.rs) only declares modules, re-exports and the
 //! six-vector types, so references to its own items are not edges.
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -207,10 +207,16 @@ fn read(src: &Path) -> BTreeMap<String, Module> {
                 i += 1;
                 let mut uses = Vec::new();
                 use_tree(&t, &mut i, Vec::new(), &mut uses);
+                let own: Vec<String> = name.split("::").filter(|s| !s.is_empty()).map(String::from).collect();
                 for (path, alias) in uses {
                     let absolute = absolute(&name, &parent, &m.children, &path);
                     if let Some(abs) = absolute.clone() {
-                        m.references.push(abs);
+                        // A folder's mod.rs re-exporting its own files is their facade, not a
+                        // dependency of the folder (its files may use the items it defines).
+                        let facade = public && abs.len() > own.len() && abs.starts_with(&own);
+                        if !facade {
+                            m.references.push(abs);
+                        }
                     }
                     if public && alias != "*" {
                         // A relative path names a child (or an external crate: no edge).
