@@ -197,8 +197,7 @@ mod tests {
         let mut sorted = expected.clone();
         sorted.sort();
         assert_eq!(keys, sorted);
-        let mut o = Objective::default();
-        o.tv_torque = 7.0;
+        let o = Objective { tv_torque: 7.0, ..Objective::default() };
         assert_eq!(o.weight(Term::TvTorque), 7.0);
     }
 }
