@@ -9,7 +9,7 @@ use crate::error::ConfigError;
 use crate::noise::MeasurementNoise;
 use crate::params::ModelParams;
 use crate::plant::{Plant, PlantState};
-use crate::reference::Helix;
+use crate::reference::ReferenceConfig;
 use crate::sampled_observer::ObserverKind;
 use crate::sensors::Sensors;
 use crate::wind::WindConfig;
@@ -144,8 +144,8 @@ pub struct Scenario {
     pub model: ModelParams,
     /// Relative plant mismatch per parameter.
     pub mismatch: Mismatch,
-    /// The desired trajectory.
-    pub reference: Helix,
+    /// The desired trajectory (`[reference]`: `kind` and its keys; default the paper's helix).
+    pub reference: ReferenceConfig,
     /// The lumped disturbance.
     pub disturbance: Disturbance,
     /// Measurement noise on y (its seed also drives `[sensors]`' noise).
@@ -177,7 +177,7 @@ impl Default for Scenario {
             initial: InitialState::default(),
             model: ModelParams::strato80(),
             mismatch: Mismatch::default(),
-            reference: Helix::default(),
+            reference: ReferenceConfig::default(),
             disturbance: Disturbance::default(),
             noise: MeasurementNoise::default(),
             sensors: Sensors::default(),
@@ -280,7 +280,7 @@ impl Scenario {
                 return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)").in_section("mismatch"));
             }
         }
-        self.reference.validate().map_err(|e| e.in_section("reference"))?;
+        self.reference.validate(self.duration, &self.wind).map_err(|e| e.in_section("reference"))?;
         self.disturbance.validate()?;
         self.wind.validate()?;
         self.noise.validate()?;

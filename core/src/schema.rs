@@ -9,6 +9,7 @@ use crate::controller::{ControllerConfig, Law};
 use crate::error::ConfigError;
 use crate::error_source::ErrorSource;
 use crate::params::ModelParams;
+use crate::reference::{HeadingSetting, ReferenceConfig, ReferenceKind};
 use crate::sampled_observer::ObserverKind;
 use crate::switching::Switching;
 use crate::wind::WindConfig;
@@ -431,6 +432,71 @@ pub static ATMOSPHERE: [Parameter<Atmosphere>; 1] = [Parameter::<Atmosphere> {
     check: |_, _, v| Atmosphere::from_code(code_of(v)).is_some() && v == code_of(v) as f64,
 }];
 
+macro_rules! reference {
+    ($key:literal, $($field:ident).+, $unit:literal, $desc:literal, $allowed:literal, $check:expr) => {
+        Parameter::<ReferenceConfig> {
+            key: $key,
+            channels: 1,
+            units: [$unit; 6],
+            description: $desc,
+            allowed: $allowed,
+            kind: Kind::Real,
+            variability: Variability::Fixed,
+            get: |c, _| c.$($field).+,
+            set: |c, _, v| c.$($field).+ = v,
+            check: $check,
+        }
+    };
+}
+
+/// Every numeric key of the scenario's `[reference]` table ([`ReferenceConfig`]) and its
+/// `kind`; a kind uses its own keys only (docs/scenario.md, "Reference"). The waypoint list
+/// and the table's file are checked by `ReferenceConfig::validate` after these.
+#[rustfmt::skip] // one entry per line: the line that defines the parameter
+pub static REFERENCE: [Parameter<ReferenceConfig>; 10] = [
+    Parameter::<ReferenceConfig> {
+        key: "kind", channels: 1, units: ONE,
+        description: "the reference: 1 = the paper's helix, 3 = hold a point, 4 = a waypoint route, 5 = a CSV table",
+        allowed: "\"helix\", \"hold\", \"route\" or \"table\"", kind: Kind::Code(ReferenceKind::CODES),
+        variability: Variability::Fixed,
+        get: |c, _| c.kind.code() as f64,
+        set: |c, _, v| {
+            if let Ok(k) = ReferenceKind::from_code(code_of(v)) {
+                c.kind = k
+            }
+        },
+        check: |_, _, v| {
+            v == code_of(v) as f64 && ReferenceKind::from_code(code_of(v)).is_ok_and(|k| k != ReferenceKind::External)
+        },
+    },
+    reference!("radius", helix.radius, "m", "helix radius R", "a finite number", |_, _, v| finite(v)),
+    reference!("omega", helix.omega, "rad/s", "helix angular rate w", "a finite number", |_, _, v| finite(v)),
+    reference!("climb_rate", helix.climb_rate, "m/s", "helix climb rate c", "a finite number", |_, _, v| finite(v)),
+    reference!("altitude", helix.altitude, "m", "helix altitude at t = 0", "a finite number", |_, _, v| finite(v)),
+    Parameter::<ReferenceConfig> {
+        key: "point", channels: 3, units: ["m"; 6], description: "hold: the point (north, east, down)",
+        allowed: "a finite number", kind: Kind::Real, variability: Variability::Fixed,
+        get: |c, i| c.point[i], set: |c, i, v| c.point[i] = v, check: |_, _, v| finite(v),
+    },
+    Parameter::<ReferenceConfig> {
+        key: "heading", channels: 1, units: ["rad"; 6],
+        description: "hold: the heading (or \"into_wind\": the nose into the steady wind at the point)",
+        allowed: "a finite number [rad] or \"into_wind\"", kind: Kind::Real, variability: Variability::Fixed,
+        get: |c, _| match c.heading {
+            HeadingSetting::Angle(a) => a,
+            HeadingSetting::IntoWind => 0.0,
+        },
+        set: |c, _, v| c.heading = HeadingSetting::Angle(v),
+        check: |_, _, v| finite(v),
+    },
+    reference!("speed", speed, "m/s", "route: cruise speed along the legs", "speed > 0 m/s (and finite)",
+        |_, _, v| positive(v)),
+    reference!("blend_time", blend_time, "s", "route: duration of the velocity blend at each corner",
+        "blend_time > 0 s (and finite)", |_, _, v| positive(v)),
+    reference!("smoothing", smoothing, "1", "table: smoothing parameter p of the cubic smoothing spline (1 = interpolate)",
+        "0 <= smoothing <= 1", |_, _, v| (0.0..=1.0).contains(&v)),
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -501,6 +567,30 @@ mod tests {
         ATMOSPHERE[0].assign(&mut a, 0, 2.0).unwrap();
         assert_eq!(a, Atmosphere::Isa);
         assert!(ATMOSPHERE[0].assign(&mut a, 0, 3.0).is_err());
+    }
+
+    #[test]
+    fn every_reference_key_round_trips_and_defaults_are_valid() {
+        // The table is the numeric part of [reference]: each row reads and writes its field,
+        // and the defaults of every kind's keys are in range.
+        let mut c = ReferenceConfig { point: [1.0, 2.0, 3.0], speed: 7.0, ..ReferenceConfig::default() };
+        let before = c;
+        for p in &REFERENCE {
+            p.validate(&c).unwrap();
+            for i in 0..p.channels {
+                let v = (p.get)(&c, i);
+                (p.set)(&mut c, i, v);
+            }
+        }
+        assert_eq!(c, before);
+        let kind = find(&REFERENCE, "kind").unwrap();
+        assert!(kind.assign(&mut c, 0, 2.0).is_err(), "external is not a scenario's reference");
+        kind.assign(&mut c, 0, 3.0).unwrap();
+        assert_eq!(c.kind, ReferenceKind::Hold);
+        c.heading = HeadingSetting::IntoWind;
+        find(&REFERENCE, "heading").unwrap().assign(&mut c, 0, 0.5).unwrap();
+        assert_eq!(c.heading, HeadingSetting::Angle(0.5), "a drawn heading replaces into_wind");
+        assert!(find(&REFERENCE, "smoothing").unwrap().assign(&mut c, 0, 1.5).is_err());
     }
 
     #[test]

@@ -11,7 +11,7 @@ use crate::kinematics::Kinematics;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::noise::NoiseSource;
 use crate::plant::{Plant, PlantState};
-use crate::reference::{Reference, ReferenceSource};
+use crate::reference::Reference;
 use crate::rk4::{rk4, OdeState};
 use crate::scenario::{Measurement, Scenario};
 use crate::{Vector3, Vector6};
@@ -146,7 +146,7 @@ impl Simulation {
         let plant = scenario.plant()?;
         let controller = TrackingController::with_reference(
             &scenario.controller_config(),
-            ReferenceSource::Helix(scenario.reference),
+            scenario.reference.source(&scenario.wind)?,
         )?;
         Ok(Self {
             scenario: *scenario,

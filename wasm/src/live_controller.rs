@@ -9,7 +9,7 @@
 //! [`strato_core::Simulation`], the observer is always `controller.observer` (a controller alone
 //! always samples: `measurement` does not apply).
 use crate::scenario_json::scenario_from_json;
-use strato_core::{ControlOutput, ControllerConfig, Freshness, ReferenceSource, Scenario, TrackingController, Vector6};
+use strato_core::{ControlOutput, ControllerConfig, Freshness, Scenario, TrackingController, Vector6};
 
 /// A running controller and what its last step output.
 #[derive(Debug, Clone)]
@@ -24,7 +24,8 @@ impl LiveController {
     pub fn new(scenario: &Scenario) -> Result<Self, String> {
         scenario.validate().map_err(|e| e.to_string())?;
         let config = ControllerConfig { nominal: scenario.model, ..scenario.controller };
-        let inner = TrackingController::with_reference(&config, ReferenceSource::Helix(scenario.reference))
+        let reference = scenario.reference.source(&scenario.wind).map_err(|e| e.in_section("reference").to_string())?;
+        let inner = TrackingController::with_reference(&config, reference)
             .map_err(|e| e.in_section("controller").to_string())?;
         Ok(Self { inner, sample_time: scenario.dt, last: None })
     }

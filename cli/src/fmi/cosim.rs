@@ -16,8 +16,8 @@ use std::path::Path;
 use strato_core::noise::NoiseSource;
 use strato_core::schema;
 use strato_core::{
-    ControllerConfig, Disturbance, Helix, Measurement, Metrics, MetricsAccumulator, Reference, Scenario, Sensors,
-    Simulation, Vector6, AXES, INPUTS,
+    ControllerConfig, Disturbance, Measurement, Metrics, MetricsAccumulator, Reference, ReferenceSource, Scenario,
+    Sensors, Simulation, Vector6, AXES, INPUTS,
 };
 
 /// The plant's initial-state parameters, x1(0) then nu(0) (the packaged airship's names).
@@ -250,7 +250,7 @@ impl FmuPair {
             fresh,
             u_out,
             u_in,
-            reference: s.reference,
+            reference: s.reference.source(&s.wind).map_err(|e| e.in_section("reference").to_string())?,
             noise: NoiseSource::new(s.measurement_noise()),
             sensors: s.sensors,
             held_y: Vector6::zeros(),
@@ -282,7 +282,7 @@ pub struct FmuLoop<'a> {
     fresh: Option<[u32; 2]>,
     u_out: [u32; 6],
     u_in: [u32; 6],
-    reference: Helix,
+    reference: ReferenceSource,
     noise: NoiseSource,
     sensors: Sensors,
     /// The last measurement of each group, held while it is stale (as core's Simulation).

@@ -11,6 +11,8 @@
 //!   by quintic-smoothstep velocity blends.
 //! * [`table`]: [`TableReference`], a piecewise cubic (pp form) over borrowed rows, and the row
 //!   checks of a CSV table.
+//! * [`config`]: [`ReferenceConfig`], the scenario file's `[reference]` table (`kind` and the
+//!   keys of that kind).
 //! * [`source`]: [`ReferenceSource`] (what a controller follows), [`ReferenceKind`] (the codes
 //!   table), [`SampledReference`] (the caller's points).
 //!
@@ -18,12 +20,14 @@
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
+pub mod config;
 pub mod helix;
 pub mod hold;
 pub mod route;
 pub mod source;
 pub mod table;
 
+pub use config::ReferenceConfig;
 pub use helix::Helix;
 pub use hold::{HeadingSetting, Hold};
 pub use route::{Route, MAX_WAYPOINTS};
