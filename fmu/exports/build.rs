@@ -1,5 +1,7 @@
-//! Build script of both FMU libraries (`strato-fmu-controller`, `strato-fmu-airship`): hands the
-//! export list to the linker of the cdylib and makes the library self-contained.
+//! Build script of both FMU libraries (`strato-controller-fmu`, `strato-airship-fmu`): with the
+//! crate's `export` feature (the FMU's library, as package-fmus builds it) hands the export list
+//! to the linker of the cdylib and makes the library self-contained; without it (the crate as a
+//! Rust dependency of the packager and the tests) the cdylib exports nothing and needs nothing.
 //!
 //! - Linux: the version script `fmi2.map` (the 34 FMI functions global, everything else local),
 //!   immediate binding, no undefined symbols, and the unwinder of libgcc linked in whole
@@ -16,6 +18,9 @@ fn main() {
     let here = here.canonicalize().unwrap_or(here);
     for f in ["fmi2.map", "fmi2.def", "build.rs"] {
         println!("cargo:rerun-if-changed={}", here.join(f).display());
+    }
+    if std::env::var_os("CARGO_FEATURE_EXPORT").is_none() {
+        return;
     }
     let os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
     let env = std::env::var("CARGO_CFG_TARGET_ENV").unwrap_or_default();

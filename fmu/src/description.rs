@@ -5,9 +5,9 @@
 //! reference_source) by an Enumeration type whose items are core's code names.
 use fmi_schema::fmi2 as schema;
 use fmi_schema::traits::FmiModelDescription;
-use strato_fmu_runtime::logger::Category;
-use strato_fmu_runtime::model::{Feedthrough, Model};
-use strato_fmu_runtime::variable::{Causality, Initial, Kind, Table, Unit, Value, Variability};
+use strato_fmi2::logger::Category;
+use strato_fmi2::model::{Feedthrough, Model};
+use strato_fmi2::variable::{Causality, Initial, Kind, Table, Unit, Value, Variability};
 
 fn causality(c: Causality) -> schema::Causality {
     match c {
@@ -27,9 +27,9 @@ fn variability(v: Variability) -> schema::Variability {
 }
 
 /// Name of the SimpleType of an integer variable: its enumeration type, else `<name>_code`.
-pub fn range_type_name<R>(v: &strato_fmu_runtime::variable::Variable<R>) -> String {
-    match v.items {
-        Some((ty, _)) => ty.to_string(),
+pub fn range_type_name<R>(v: &strato_fmi2::variable::Variable<R>) -> String {
+    match &v.items {
+        Some((ty, _)) => ty.clone(),
         None => format!("{}_code", v.name),
     }
 }
@@ -272,12 +272,12 @@ pub fn model_description_xml<M: Model + Feedthrough>() -> String {
     let table = M::table();
     let mut done = Vec::new();
     for v in table.rows() {
-        let Some((ty, codes)) = v.items else { continue };
+        let Some((ty, codes)) = &v.items else { continue };
         body = body.replace(&format!("<Integer declaredType=\"{ty}\""), &format!("<Enumeration declaredType=\"{ty}\""));
-        if done.contains(&ty) {
+        if done.contains(ty) {
             continue;
         }
-        done.push(ty);
+        done.push(ty.clone());
         let open = format!("<SimpleType name=\"{ty}\"");
         let at = body.find(&open).expect("the enumeration's SimpleType is written");
         let end = at + body[at..].find("</SimpleType>").expect("closed") + "</SimpleType>".len();
@@ -300,8 +300,8 @@ fn escape(s: &str) -> String {
 mod tests {
     use super::*;
     use std::str::FromStr;
-    use strato_fmu_runtime::airship::AirshipModel;
-    use strato_fmu_runtime::controller::ControllerModel;
+    use strato_airship::AirshipModel;
+    use strato_controller::ControllerModel;
 
     /// The XML, read back by fmi-schema, says exactly what the table says, row by row.
     fn xml_agrees_with_table<M: Model + Feedthrough>() {
@@ -349,7 +349,7 @@ mod tests {
                 }
                 // fmi-schema reads no attributes of an Enumeration; the text is checked below.
                 (schema::ScalarVariableElement::Enumeration, Some(Value::Integer(start))) => {
-                    let (ty, _) = v.items.expect("an enumeration row");
+                    let (ty, _) = v.items.clone().expect("an enumeration row");
                     assert!(
                         xml.contains(&format!("<Enumeration declaredType=\"{ty}\" start=\"{start}\"/>")),
                         "{}",

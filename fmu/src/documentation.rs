@@ -1,8 +1,8 @@
 //! Human documentation generated from the variable table: `documentation/index.html` inside each
 //! FMU (variables, units, defaults, allowed ranges, an example) and the Markdown table of the
 //! README, so that neither can drift from what the FMU does.
-use strato_fmu_runtime::model::Model;
-use strato_fmu_runtime::variable::{Causality, Table};
+use strato_fmi2::model::Model;
+use strato_fmi2::variable::{Causality, Table};
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")

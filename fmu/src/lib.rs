@@ -1,7 +1,7 @@
 //! # strato-fmu
 //!
-//! The packager of the Strato FMUs (fmu/README.md): builds the two FMU libraries (the cdylib
-//! crates `fmu/controller` and `fmu/airship` over `strato-fmu-runtime`) for every platform whose
+//! The packager of the Strato FMUs (fmu/README.md): builds the two FMU libraries (the model
+//! crates `fmu/controller` and `fmu/airship` over the FMI glue `fmu/fmi2`) for every platform whose
 //! toolchain is present, and writes `target/fmu/<modelIdentifier>.fmu` and the closed loop
 //! `target/fmu/StratoLoop.ssp`. Everything here runs at packaging time only: the XML writer,
 //! the zip and `fmi-schema` never reach the shipped libraries.

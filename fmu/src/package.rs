@@ -6,7 +6,7 @@ use crate::documentation::html;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use strato_fmu_runtime::model::{Feedthrough, Model};
+use strato_fmi2::model::{Feedthrough, Model};
 use zip::write::SimpleFileOptions;
 
 /// A platform of the FMI 2.0 binaries directory and how its library is built.

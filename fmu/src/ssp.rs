@@ -6,9 +6,9 @@
 use crate::package::write_zip;
 use std::fmt::Write as _;
 use std::path::Path;
+use strato_airship::INITIAL;
 use strato_core::schema::MODEL;
 use strato_core::{InitialState, ModelParams, AXES, INPUTS};
-use strato_fmu_runtime::airship::INITIAL;
 
 /// Component names in the system (result columns are `StratoLoop.<component>.<variable>`).
 pub const CONTROLLER: &str = "controller";

@@ -22,8 +22,8 @@ target/release/package-fmus | tee "$root/target/package-fmus.log"
 if grep -q skipped "$root/target/package-fmus.log"; then echo "[fmu] a platform was skipped"; exit 1; fi
 
 echo "[fmu] call-sequence fuzzing (10 000 random sequences per FMU, fixed seed), then a sample under valgrind"
-cargo test --release -p strato-fmu-runtime --test call_sequences -- --nocapture 2>&1 | grep -E "sequences|test result"
-fuzz_bin=$(cargo test --release -p strato-fmu-runtime --test call_sequences --no-run --message-format=json 2>/dev/null \
+cargo test --release -p strato-fmu --test call_sequences -- --nocapture 2>&1 | grep -E "sequences|test result"
+fuzz_bin=$(cargo test --release -p strato-fmu --test call_sequences --no-run --message-format=json 2>/dev/null \
   | sed -n 's/.*"executable":"\([^"]*call_sequences[^"]*\)".*/\1/p' | tail -1)
 STRATO_FUZZ_CASES=300 valgrind -q --error-exitcode=9 --leak-check=full --show-leak-kinds=definite \
   --errors-for-leak-kinds=definite "$fuzz_bin" --test-threads=1 --nocapture 2>&1 | grep -E "sequences|test result|==[0-9]+=="

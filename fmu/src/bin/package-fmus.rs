@@ -1,5 +1,6 @@
 //! `cargo run --release -p strato-fmu --bin package-fmus`: builds the two FMU libraries (the
-//! cdylib crates `strato-fmu-controller` and `strato-fmu-airship`) for every platform whose
+//! model crates `strato-controller-fmu` and `strato-airship-fmu` as cdylibs with their `export`
+//! feature) for every platform whose
 //! toolchain is present, and writes `target/fmu/StratoController.fmu`,
 //! `target/fmu/StratoAirship.fmu` and the closed loop `target/fmu/StratoLoop.ssp`. A platform
 //! that cannot be built here is skipped with the reason.
@@ -8,14 +9,16 @@
 //! `--variable-tables` prints the README's Markdown variable tables instead.
 use std::path::{Path, PathBuf};
 use std::process::{exit, Command};
+use strato_airship::AirshipModel;
+use strato_controller::ControllerModel;
 use strato_fmu::documentation::markdown_table;
 use strato_fmu::package::{write_fmu, Platform, PLATFORMS, WIN64};
 use strato_fmu::ssp::write_ssp;
-use strato_fmu_runtime::airship::AirshipModel;
-use strato_fmu_runtime::controller::ControllerModel;
 
+/// The model crates, each built as its FMU's library with its `export` feature, and the file
+/// name cargo gives that library.
 const CRATES: [(&str, &str); 2] =
-    [("strato-fmu-controller", "strato_controller"), ("strato-fmu-airship", "strato_airship")];
+    [("strato-controller-fmu", "strato_controller"), ("strato-airship-fmu", "strato_airship")];
 
 fn fail(why: &str) -> ! {
     eprintln!("package-fmus: {why}");
@@ -42,7 +45,7 @@ fn build(root: &Path, platform: Platform) {
     let mut cmd = Command::new(cargo);
     cmd.args(["build", "--release"]).current_dir(root);
     for (krate, _) in CRATES {
-        cmd.args(["-p", krate]);
+        cmd.args(["-p", krate, "--features", &format!("{krate}/export")]);
     }
     if !platform.is_host() {
         cmd.args(["--target", platform.triple]);

@@ -3,7 +3,7 @@
 //! have exactly the standard's ABI.
 use fmi_sys::fmi2 as h;
 use std::mem::{align_of, offset_of, size_of};
-use strato_fmu_runtime::sys as s;
+use strato_fmi2::sys as s;
 
 /// Compiles only when both arguments have the same type.
 fn same<T>(_: T, _: T) {}
@@ -112,7 +112,7 @@ fn the_function_types_are_the_headers() {
 #[test]
 fn the_export_lists_are_the_34_functions() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../exports");
-    let want: std::collections::BTreeSet<&str> = strato_fmu_runtime::export::EXPORTS.into_iter().collect();
+    let want: std::collections::BTreeSet<&str> = strato_fmi2::export::EXPORTS.into_iter().collect();
     assert_eq!(want.len(), 34);
     let map = std::fs::read_to_string(dir.join("fmi2.map")).unwrap();
     let global = &map[map.find("global:").unwrap() + 7..map.find("local:").unwrap()];

@@ -1,46 +1,20 @@
-//! StratoAirship: the 6-DOF airship plant as an FMU model (fmu/README.md), for closed-loop
-//! co-simulation with StratoController. Inputs u (applied as given: the controller saturates) and
+//! StratoAirship's behaviour: the 6-DOF airship plant as an FMU model (fmu/README.md), for
+//! closed-loop co-simulation with StratoController. Inputs u (applied as given: the controller saturates) and
 //! d (added to the paper disturbance); outputs x1, nu and x2 = R nu. doStep(t, H) is
 //! `Plant::advance(t, state, u, H, max_step)` with the native simulation's divergence bound on
 //! nu; a refused step (singular attitude, non-finite or diverged state) changes nothing.
-use crate::controller::push_model_parameters;
-use crate::model::{Model, ModelError};
-use crate::variable::{Causality as C, Channels, Table, Unit, Value, Variability as V};
+use crate::saved::SavedAirship;
+use crate::variables::{self, Role};
 use strato_core::schema::MODEL;
-use strato_core::{ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, Vector6, AXES, INPUTS};
-
-const BODY: [&str; 6] = ["vx", "vy", "vz", "p", "q", "r"];
-/// Names of the initial-state parameters: x1(0), then nu(0).
-pub const INITIAL: [&str; 12] = ["x0", "y0", "z0", "phi0", "theta0", "psi0", "u0", "v0", "w0", "p0", "q0", "r0"];
-
-/// What an airship variable stands for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// Applied input u (body frame).
-    U(usize),
-    /// Extra x2-acceleration disturbance.
-    D(usize),
-    /// x1 = (position, attitude).
-    X1(usize),
-    /// nu = body velocities.
-    Nu(usize),
-    /// x2 = R nu.
-    X2(usize),
-    /// Initial state: x1(0) for i < 6, nu(0) for i >= 6.
-    Initial(usize),
-    /// Add the paper's D(t).
-    PaperDisturbance,
-    /// Model parameter (index into core's `schema::MODEL`).
-    Param(usize),
-    /// Longest RK4 substep.
-    MaxStep,
-}
+use strato_core::{ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, Vector6};
+use strato_fmi2::model::{Feedthrough, Model, ModelError};
+use strato_fmi2::variable::{Table, Value};
 
 /// The airship FMU's model: its values and, once initialised, the plant built from them.
 #[derive(Debug, Clone)]
 pub struct AirshipModel {
-    v: AirshipValues,
-    plant: Option<Plant>,
+    pub(crate) v: AirshipValues,
+    pub(crate) plant: Option<Plant>,
 }
 
 /// Every value of the airship FMU: what is set and the plant state.
@@ -70,7 +44,7 @@ impl AirshipModel {
         }
     }
 
-    fn build(&self) -> Result<Plant, ConfigError> {
+    pub(crate) fn build(&self) -> Result<Plant, ConfigError> {
         if !(self.v.max_step > 0.0 && self.v.max_step.is_finite()) {
             return Err(ConfigError::new("max_step", self.v.max_step, "max_step > 0"));
         }
@@ -92,49 +66,7 @@ impl Model for AirshipModel {
     const STOP_TIME: f64 = 200.0;
 
     fn table() -> Table<Role> {
-        let init = InitialState::default().state();
-        let mut t = Table::new();
-        let group = |c, units, name, description, role| Channels::new(c, V::Continuous, units, name, description, role);
-        #[rustfmt::skip] // one line per six-channel group
-        let groups = [
-            group(C::Input, Unit::INPUT, |i| format!("u.{}", INPUTS[i]), |i| format!("applied input {} (body frame; not saturated here)", INPUTS[i]), Role::U),
-            group(C::Input, Unit::ACCELERATION, |i| format!("d.{}", AXES[i]), |i| format!("extra lumped disturbance on d2{}/dt2, added to D(t)", AXES[i]), Role::D),
-            group(C::Output, Unit::X1, |i| AXES[i].to_string(), |i| format!("{} (x1: earth-frame position and attitude)", AXES[i]), Role::X1),
-            group(C::Output, Unit::X2, |i| BODY[i].to_string(), |i| format!("body velocity {} (nu)", BODY[i]), Role::Nu),
-            group(C::Output, Unit::X2, |i| format!("d{}", AXES[i]), |i| format!("d{}/dt (x2 = R nu)", AXES[i]), Role::X2),
-        ];
-        for g in groups {
-            t.push_channels(g);
-        }
-        for i in 0..12 {
-            let (value, unit) = if i < 6 { (init.x1[i], Unit::X1[i]) } else { (init.nu[i - 6], Unit::X2[i - 6]) };
-            let what =
-                if i < 6 { format!("initial {}", AXES[i]) } else { format!("initial body velocity {}", BODY[i - 6]) };
-            let allowed = if i == 4 { "|theta0| away from +-90 deg" } else { "" };
-            t.push(INITIAL[i], C::Parameter, V::Fixed, unit, Value::Real(value), what, allowed, Role::Initial(i));
-        }
-        t.push(
-            "paper_disturbance",
-            C::Parameter,
-            V::Fixed,
-            Unit::One,
-            Value::Boolean(true),
-            "add the paper's lumped disturbance D(t) of eq. 60",
-            "",
-            Role::PaperDisturbance,
-        );
-        push_model_parameters(&mut t, &ModelParams::strato80(), "airship", Role::Param);
-        t.push(
-            "max_step",
-            C::Parameter,
-            V::Fixed,
-            Unit::Second,
-            Value::Real(1e-3),
-            "longest RK4 substep within one communication step",
-            "> 0",
-            Role::MaxStep,
-        );
-        t
+        variables::table()
     }
 
     fn new() -> Self {
@@ -227,31 +159,10 @@ impl Model for AirshipModel {
     }
 }
 
-/// What an FMU state holds of the airship: every value and whether the plant was built (after
-/// initialisation).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SavedAirship {
-    /// Every value set and the plant state.
-    pub values: AirshipValues,
-    /// The plant was built.
-    pub built: bool,
-}
-
-crate::codec_struct!(AirshipValues {
-    params: ModelParams,
-    initial: [f64; 12],
-    paper_disturbance: bool,
-    max_step: f64,
-    u: Vector6,
-    d: Vector6,
-    state: PlantState,
-});
-crate::codec_struct!(SavedAirship { values: AirshipValues, built: bool });
-
-impl crate::model::Feedthrough for AirshipModel {
+impl Feedthrough for AirshipModel {
     /// Every output is state: u and d act only through the step.
-    fn dependencies(_output: &str) -> Vec<String> {
-        Vec::new()
+    fn feeds_through(_role: Role) -> bool {
+        false
     }
 }
 
@@ -279,18 +190,5 @@ mod tests {
         m.set(Role::Initial(4), Value::Real(std::f64::consts::FRAC_PI_2));
         let e = m.initialize(0.0).unwrap_err();
         assert!(e.to_string().contains("theta0"), "{e}");
-    }
-
-    #[test]
-    fn the_controller_y_starts_are_the_airship_initial_position() {
-        // One fact in one place: a loop wired from start values (an SSP runner's first exchange)
-        // must see the controller and the plant agree.
-        let ship = AirshipModel::table();
-        let ctrl = crate::controller::ControllerModel::table();
-        for (a, x0) in AXES.iter().zip(["x0", "y0", "z0", "phi0", "theta0", "psi0"]) {
-            let y = ctrl.by_name(&format!("y.{a}")).unwrap().start;
-            assert_eq!(y, ship.by_name(x0).unwrap().start, "{a}");
-        }
-        assert_eq!(ship.by_name("z0").unwrap().start, Some(Value::Real(InitialState::default().position[2])));
     }
 }

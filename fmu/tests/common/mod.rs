@@ -1,6 +1,6 @@
 //! What the integration tests share: the importer's callbacks with a recording logger.
 use std::ffi::{c_char, c_void};
-use strato_fmu_runtime::sys::*;
+use strato_fmi2::sys::*;
 
 /// A logger that takes the FMU's one "%s" argument as a sixth fixed one (the FMU never passes
 /// more, and on x86-64 SysV it arrives in the same register as a variadic argument).

@@ -3,7 +3,7 @@
 //! and everything an FMU state holds of it as a typed struct for the codec. Implemented by the controller and the
 //! airship; the FMI glue ([`crate::instance`]) knows nothing of control or dynamics.
 use crate::codec::Codec;
-use crate::variable::{Table, Value};
+use crate::variable::{Causality, Table, Value};
 use strato_core::{ConfigError, StepError};
 
 /// Why a model refused a call.
@@ -81,8 +81,20 @@ pub trait Model: Clone + Send + Sized + 'static {
     fn load(saved: Self::Saved) -> Result<Self, String>;
 }
 
-/// Which outputs depend directly on which inputs (`<ModelStructure><Outputs>`), by name.
-pub trait Feedthrough {
-    /// Names of the inputs `output` depends on at the same communication point.
-    fn dependencies(output: &str) -> Vec<String>;
+/// Which outputs depend directly on the inputs (`<ModelStructure><Outputs>`).
+pub trait Feedthrough: Model {
+    /// True when the output `role` is computed from the inputs at the same communication point
+    /// (it then depends on every input); false when it is state.
+    fn feeds_through(role: Self::Role) -> bool;
+
+    /// Names of the inputs the output named `output` depends on at the same communication point.
+    fn dependencies(output: &str) -> Vec<String> {
+        let table = Self::table();
+        match table.by_name(output) {
+            Some(v) if Self::feeds_through(v.role) => {
+                table.rows().iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect()
+            }
+            _ => Vec::new(),
+        }
+    }
 }

@@ -115,39 +115,3 @@ impl<M: Model> Snapshot<M> {
         Ok(Self::new(phase, time, start_time, stop_time, model))
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::airship::AirshipModel;
-    use crate::controller::ControllerModel;
-
-    #[test]
-    fn a_state_round_trips_and_foreign_bytes_are_refused() {
-        let table = ControllerModel::table();
-        let mut m = ControllerModel::new();
-        m.initialize(0.0).unwrap();
-        m.do_step(0.0, 1e-3).unwrap();
-        let s = Snapshot::new(Phase::StepComplete, 1e-3, 0.0, Some(20.0), m);
-        let bytes = s.encode(&table);
-        let back = Snapshot::<ControllerModel>::decode(&bytes, &table).unwrap();
-        assert_eq!(back.encode(&table), bytes, "decode(encode(s)) must be s");
-        assert_eq!(back.stop_time, Some(20.0));
-        // Truncated, extended, corrupted, or another model's state: each refused with a reason.
-        assert!(Snapshot::<ControllerModel>::decode(&bytes[..bytes.len() - 1], &table).is_err());
-        let mut longer = bytes.clone();
-        longer.push(0);
-        assert!(Snapshot::<ControllerModel>::decode(&longer, &table).is_err());
-        let mut bad = bytes.clone();
-        bad[100] ^= 1;
-        assert!(Snapshot::<ControllerModel>::decode(&bad, &table).unwrap_err().contains("checksum"));
-        // A state written by the previous layout is refused by its version.
-        let mut old = bytes.clone();
-        old[16..20].copy_from_slice(&(VERSION - 1).to_le_bytes());
-        let e = Snapshot::<ControllerModel>::decode(&old, &table).unwrap_err();
-        assert!(e.contains(&format!("version {}, this FMU reads version {VERSION}", VERSION - 1)), "{e}");
-        let at = AirshipModel::table();
-        let ship = Snapshot::new(Phase::Instantiated, 0.0, 0.0, None, AirshipModel::new()).encode(&at);
-        assert!(Snapshot::<ControllerModel>::decode(&ship, &table).unwrap_err().contains("StratoAirship"));
-    }
-}

@@ -3,10 +3,10 @@
 mod common;
 
 use std::ffi::{c_char, c_void, CStr};
-use strato_fmu_runtime::api;
-use strato_fmu_runtime::model::{Model, ModelError};
-use strato_fmu_runtime::sys::*;
-use strato_fmu_runtime::variable::{Causality, Table, Unit, Value, Variability};
+use strato_fmi2::api;
+use strato_fmi2::model::{Model, ModelError};
+use strato_fmi2::sys::*;
+use strato_fmi2::variable::{Causality, Table, Unit, Value, Variability};
 
 /// A model whose step panics (a stand-in for a bug anywhere below the FMI layer).
 #[derive(Clone)]
