@@ -19,6 +19,8 @@ const UNITS: &[(&str, &str)] = &[
     ("reference.omega", "rad/s"),
     ("reference.climb_rate", "m/s"),
     ("reference.altitude", "m at t = 0"),
+    ("reference.waypoints", "m, [[north, east, down], ...]: 2 to 8 route waypoints"),
+    ("reference.file", "a CSV of t, x, y, z, phi, theta, psi (s, m, rad), relative to this file"),
     ("disturbance.kind", "\"paper\" (eq. 60), \"none\" or \"custom\""),
     ("disturbance.scale", "-, amplitude factor"),
     ("disturbance.frequency_scale", "-, frequency factor"),
@@ -64,7 +66,9 @@ fn unit(section: &str, key: &str) -> Option<String> {
     }
     let full = if section.is_empty() { key.to_string() } else { format!("{section}.{key}") };
     let base = if section == "mismatch" { Some("-, relative: plant = model (1 + mismatch)") } else { None };
-    UNITS.iter().find(|(k, _)| *k == full).map(|(_, u)| *u).or(base).map(String::from)
+    let listed = UNITS.iter().find(|(k, _)| *k == full).map(|(_, u)| *u).or(base).map(String::from);
+    // The other reference kinds' keys are commented from core's table.
+    listed.or_else(|| (section == "reference").then(|| schema::find(&schema::REFERENCE, key).map(schema_comment))?)
 }
 
 /// The default scenario as TOML, every key commented with its unit.

@@ -1,6 +1,6 @@
 //! What a campaign can vary: the `[vary]` keys and how a drawn value reaches the case's scenario
 //! (docs/scenario.md, "Campaigns"): plant mismatch, disturbance, noise, initial offsets,
-//! actuator limits, sensors, core's controller and wind settings.
+//! actuator limits, sensors, core's controller, wind and reference settings.
 use strato_core::{Disturbance, Scenario};
 
 /// Parameters a campaign can vary, with what they mean.
@@ -34,6 +34,11 @@ pub const PARAMETERS: &[(&str, &str)] = &[
         "a [wind] key of core's table (docs/model.md, e.g. turbulence_sigma, gust_start): every channel or one of \
          mean / gust_amplitude; wind.speed, wind.direction: the mean wind's horizontal speed [m/s] and the \
          direction it blows to [rad from north]",
+    ),
+    (
+        "reference.<key> | reference.point.north | reference.point.east | reference.point.down",
+        "a numeric [reference] key of core's table (docs/scenario.md): radius, omega, climb_rate, altitude (helix), \
+         point [m], heading [rad] (hold), speed [m/s], blend_time [s] (route), smoothing (table)",
     ),
 ];
 
@@ -115,6 +120,23 @@ fn apply_wind(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
     Some(())
 }
 
+/// A drawn `reference.<key>[.north|.east|.down]` of core's \[reference\] table (numeric keys);
+/// None for an unknown key or the kind. Out-of-range draws are refused by the case's validation.
+fn apply_reference(s: &mut Scenario, key: &str, v: f64) -> Option<()> {
+    let (name, channel) = match key.rsplit_once('.') {
+        Some((n, c)) => (n, Some(["north", "east", "down"].iter().position(|x| *x == c)?)),
+        None => (key, None),
+    };
+    let p = strato_core::schema::find(&strato_core::schema::REFERENCE, name)
+        .filter(|p| p.kind == strato_core::schema::Kind::Real)?;
+    match channel {
+        Some(i) if i < p.channels && p.channels > 1 => (p.set)(&mut s.reference, i, v),
+        Some(_) => return None,
+        None => (0..p.channels).for_each(|i| (p.set)(&mut s.reference, i, v)),
+    }
+    Some(())
+}
+
 /// Applies one drawn value to a scenario.
 pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
     let unknown = || {
@@ -159,6 +181,7 @@ pub fn apply(s: &mut Scenario, name: &str, v: f64) -> Result<(), String> {
         "sensors" => apply_sensors(s, key, v).ok_or_else(unknown)?,
         "controller" => apply_controller(s, key, v).ok_or_else(unknown)?,
         "wind" => apply_wind(s, key, v).ok_or_else(unknown)?,
+        "reference" => apply_reference(s, key, v).ok_or_else(unknown)?,
         "limits" if key == "scale" => {
             let sat = s.controller.saturation().scaled(v.abs());
             s.controller.u_max = sat.u_max;
@@ -190,5 +213,24 @@ mod tests {
         assert!(apply(&mut s, "wind.gusts", 1.0).is_err());
         apply(&mut s, "wind.turbulence_sigma", -1.0).unwrap();
         assert_eq!(s.validate().unwrap_err().field, "turbulence_sigma");
+    }
+
+    #[test]
+    fn reference_keys_reach_the_scenario() {
+        // The numeric [reference] keys of core's table, the hold point per channel; the kind
+        // and unknown keys are not drawable.
+        let mut s = Scenario::default();
+        apply(&mut s, "reference.radius", 300.0).unwrap();
+        assert_eq!(s.reference.helix.radius, 300.0);
+        apply(&mut s, "reference.point.east", 40.0).unwrap();
+        apply(&mut s, "reference.heading", 1.0).unwrap();
+        apply(&mut s, "reference.speed", 7.0).unwrap();
+        assert_eq!((s.reference.point[1], s.reference.speed), (40.0, 7.0));
+        assert_eq!(s.reference.heading, strato_core::reference::HeadingSetting::Angle(1.0));
+        assert!(apply(&mut s, "reference.kind", 3.0).is_err());
+        assert!(apply(&mut s, "reference.speed.north", 1.0).is_err(), "a scalar has no channels");
+        assert!(apply(&mut s, "reference.bogus", 1.0).is_err());
+        apply(&mut s, "reference.omega", f64::NAN).unwrap();
+        assert_eq!(s.validate().unwrap_err().field, "omega");
     }
 }
