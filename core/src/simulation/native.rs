@@ -11,8 +11,8 @@ use crate::control::state::ControllerState;
 use crate::error::{ConfigError, StepError};
 use crate::model::kinematics::Kinematics;
 use crate::model::plant::{Plant, PlantState};
-use crate::numerics::rk4::{rk4, OdeState};
-use crate::reference::{Reference, ReferenceSource};
+use crate::reference::Reference;
+use crate::rk4::{rk4, OdeState};
 use crate::sensing::noise::NoiseSource;
 use crate::simulation::metrics::{Metrics, MetricsAccumulator};
 use crate::simulation::scenario::{Measurement, Scenario};
@@ -148,7 +148,7 @@ impl Simulation {
         let plant = scenario.plant()?;
         let controller = TrackingController::with_reference(
             &scenario.controller_config(),
-            ReferenceSource::Helix(scenario.reference),
+            scenario.reference.source(&scenario.wind)?,
         )?;
         Ok(Self {
             scenario: *scenario,

@@ -10,7 +10,7 @@ use crate::model::disturbance::Disturbance;
 use crate::model::params::ModelParams;
 use crate::model::plant::{Plant, PlantState};
 use crate::model::wind::WindConfig;
-use crate::reference::Helix;
+use crate::reference::ReferenceConfig;
 use crate::sensing::noise::MeasurementNoise;
 use crate::sensing::sensors::Sensors;
 use crate::Vector6;
@@ -144,8 +144,8 @@ pub struct Scenario {
     pub model: ModelParams,
     /// Relative plant mismatch per parameter.
     pub mismatch: Mismatch,
-    /// The desired trajectory.
-    pub reference: Helix,
+    /// The desired trajectory (`[reference]`: `kind` and its keys; default the paper's helix).
+    pub reference: ReferenceConfig,
     /// The lumped disturbance.
     pub disturbance: Disturbance,
     /// Measurement noise on y (its seed also drives `[sensors]`' noise).
@@ -177,7 +177,7 @@ impl Default for Scenario {
             initial: InitialState::default(),
             model: ModelParams::strato80(),
             mismatch: Mismatch::default(),
-            reference: Helix::default(),
+            reference: ReferenceConfig::default(),
             disturbance: Disturbance::default(),
             noise: MeasurementNoise::default(),
             sensors: Sensors::default(),
@@ -280,7 +280,7 @@ impl Scenario {
                 return Err(ConfigError::new(name, v, "a relative mismatch > -1 (and finite)").in_section("mismatch"));
             }
         }
-        self.reference.validate().map_err(|e| e.in_section("reference"))?;
+        self.reference.validate(self.duration, &self.wind).map_err(|e| e.in_section("reference"))?;
         self.disturbance.validate()?;
         self.wind.validate()?;
         self.noise.validate()?;
