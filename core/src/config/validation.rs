@@ -7,6 +7,7 @@ use crate::config::schema;
 use crate::error::ConfigError;
 use crate::model::params::ModelParams;
 use crate::model::wind::WindConfig;
+use crate::reference::ReferenceConfig;
 
 impl ControllerConfig {
     /// Checks every entry of the parameter table ([`crate::config::schema`]) and the nominal model.
@@ -68,6 +69,17 @@ impl WindConfig {
                 self.turbulence_airspeed,
                 "> 0 m/s, or a mean wind (0 = its speed): the frozen field is crossed at the airspeed",
             ));
+        }
+        Ok(())
+    }
+}
+
+impl ReferenceConfig {
+    /// Every key of the kind (and `kind` itself) against its row of [`schema::REFERENCE`]; the
+    /// checks that depend on the rest of the scenario follow in `ReferenceConfig::validate`.
+    pub(crate) fn validate_keys(&self) -> Result<(), ConfigError> {
+        for p in schema::REFERENCE.iter().filter(|p| p.key == "kind" || self.kind_keys().contains(&p.key)) {
+            p.validate(self)?;
         }
         Ok(())
     }

@@ -127,9 +127,7 @@ impl ReferenceConfig {
     /// ([`Route::new`]), a table must be loaded and cover [0, duration]. Errors unlocated (the
     /// scenario adds `reference.`).
     pub fn validate(&self, duration: f64, wind: &WindConfig) -> Result<(), ConfigError> {
-        for p in crate::schema::REFERENCE.iter().filter(|p| p.key == "kind" || self.kind_keys().contains(&p.key)) {
-            p.validate(self)?;
-        }
+        self.validate_keys()?;
         if let ReferenceKind::Table = self.kind {
             let Some(t) = &self.table else {
                 return Err(ConfigError::new(
