@@ -35,7 +35,8 @@
  *     and its layout version, so a program and a library built from headers of different
  *     versions refuse each other instead of reading garbage. Version 3 of strato_controller_config
  *     (this header) added `measurement_noise`, `disturbance_rate` and `error_source`; version 2
- *     had added `size`, `observer` and `omega_o`. Version 2 of strato_airship_config added `size`.
+ *     had added `size`, `observer` and `omega_o`. Version 3 of strato_airship_config (this
+ *     header) added `atmosphere` and `wind`; version 2 had added `size`.
  *   - Storage for strato_*_init is checked by its size argument: a STRATO_*_STORAGE_SIZE from
  *     another header that is too small for this library is refused with
  *     STRATO_STATUS_BAD_STORAGE.
@@ -73,10 +74,21 @@
 #define STRATO_STORAGE_ALIGN 8
 
 /**
- * Major version of the layout of `strato_airship_config`. Version 2 (this header) added the
- * leading `size` field; version 1 (libstrato 0.1.0) is refused.
+ * Major version of the layout of `strato_airship_config`. Version 3 (this header) added
+ * `atmosphere` and `wind`; version 2 had added the leading `size` field. Older layouts are
+ * refused.
  */
-#define STRATO_AIRSHIP_CONFIG_VERSION 2
+#define STRATO_AIRSHIP_CONFIG_VERSION 3
+
+/**
+ * `atmosphere`: the model's constant rho (the default).
+ */
+#define STRATO_ATMOSPHERE_CONSTANT 1
+
+/**
+ * `atmosphere`: the ISA 1976 density at the airship's altitude.
+ */
+#define STRATO_ATMOSPHERE_ISA 2
 
 /**
  * `disturbance`: none.
@@ -220,6 +232,11 @@
  * Patch version.
  */
 #define STRATO_VERSION_PATCH 0
+
+/**
+ * Most altitude-profile points of a `strato_wind` (core's bound).
+ */
+#define STRATO_WIND_MAX_PROFILE 16
 
 /**
  * Outcome of a call. `STRATO_STATUS_OK` is 0; every other value means the call changed nothing
@@ -414,8 +431,75 @@ typedef struct strato_model_params {
 } strato_model_params;
 
 /**
+ * The wind field (docs/model.md, "Wind"), NED: north, east, down, where the air moves to. The
+ * field comments are core's parameter table's words (`tests/schema_docs.rs` compares them). The
+ * default (every field 0 but the turbulence's altitude, length and step) is still air, and a
+ * plant in still air flies exactly the equations without wind.
+ */
+typedef struct strato_wind {
+    /**
+     * Mean wind, where the air moves to (north, east, down) [m/s]. Allowed: a finite number.
+     * Default: 0.
+     */
+    double mean[3];
+    /**
+     * Dryden intensity by probability of exceedance (MIL-F-8785C high-altitude figure); 0 = off
+     * [1]. Allowed: 0 or one of 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6. Default: 0.
+     */
+    double turbulence_probability;
+    /**
+     * Altitude the exceedance figure is read at [m]. Allowed: a finite number. Default: 20000.
+     */
+    double turbulence_altitude;
+    /**
+     * Explicit Dryden std of each component (instead of the probability); 0 = off [m/s].
+     * Allowed: >= 0 and finite. Default: 0.
+     */
+    double turbulence_sigma;
+    /**
+     * Dryden scale length L of each component [m]. Allowed: > 0 and finite. Default: 533.4.
+     */
+    double turbulence_length;
+    /**
+     * Airspeed V the frozen field is crossed at; 0 = the mean wind's speed [m/s]. Allowed: >= 0
+     * and finite. Default: 0.
+     */
+    double turbulence_airspeed;
+    /**
+     * Time step of the turbulence grid [s]. Allowed: 0 < turbulence_step <= 10 s. Default: 0.05.
+     */
+    double turbulence_step;
+    /**
+     * Seed of the turbulence [1]. Allowed: a whole number 0 <= seed < 2^53. Default: 0.
+     */
+    uint64_t seed;
+    /**
+     * Start of the 1-cosine gust [s]. Allowed: a finite number. Default: 0.
+     */
+    double gust_start;
+    /**
+     * Duration of the 1-cosine gust; 0 = no gust [s]. Allowed: >= 0 and finite. Default: 0.
+     */
+    double gust_duration;
+    /**
+     * Peak wind of the gust (north, east, down) [m/s]. Allowed: a finite number. Default: 0.
+     */
+    double gust_amplitude[3];
+    /**
+     * The altitude profile added to the mean: `profile_points` points (altitude [m], north,
+     * east [m/s]), altitudes increasing, linear in between and held beyond the ends.
+     */
+    double profile[STRATO_WIND_MAX_PROFILE][3];
+    /**
+     * How many points of `profile` are used: 0 (no profile, the default) to
+     * STRATO_WIND_MAX_PROFILE.
+     */
+    uint32_t profile_points;
+} strato_wind;
+
+/**
  * Everything an airship is built from. Start from `strato_airship_config_default(&cfg,
- * sizeof cfg)`. Layout version 2 (`STRATO_AIRSHIP_CONFIG_VERSION`).
+ * sizeof cfg)`. Layout version 3 (`STRATO_AIRSHIP_CONFIG_VERSION`).
  */
 typedef struct strato_airship_config {
     /**
@@ -451,6 +535,16 @@ typedef struct strato_airship_config {
      * Longest RK4 substep [s] (1e-3).
      */
     double max_step;
+    /**
+     * Air density of the plant: 1 = the model's constant rho, 2 = ISA 1976 at the altitude
+     * (buoyancy scaled with it; the controller keeps the constant rho). Allowed: 1 (constant) or
+     * 2 (isa). Default: 1 (constant).
+     */
+    int32_t atmosphere;
+    /**
+     * The wind field (default: still air). `strato_airship_set_wind` adds a uniform wind to it.
+     */
+    struct strato_wind wind;
 } strato_airship_config;
 
 /**
@@ -881,7 +975,7 @@ size_t strato_airship_storage_size(void);
 void strato_airship_free(struct strato_airship *a);
 
 /**
- * Back to the initial state (the extra disturbance is kept).
+ * Back to the initial state (the extra disturbance and the held wind are kept).
  *
  * Statuses: OK, NULL_ARGUMENT.
  *
@@ -916,6 +1010,47 @@ enum strato_status strato_airship_step(struct strato_airship *a,
  * `a` is NULL or a live handle; `d` is NULL or 6 readable doubles.
  */
 enum strato_status strato_airship_set_extra_disturbance(struct strato_airship *a, const double *d);
+
+/**
+ * Holds a uniform wind `w` = (north, east, down) [m/s] (NED: where the air moves to), added to
+ * the config's wind field from the next step on, until the next call; zero (the value at
+ * creation, kept by `strato_airship_reset`) leaves the field alone, bit for bit. This is the
+ * airship FMU's `wind.north`, `wind.east`, `wind.down`: a weather model can drive it between
+ * steps. A held value has no rate: changing it applies a step in the wind, whose impulse on the
+ * added mass is not modelled. A NaN or infinite component is refused with
+ * `STRATO_STATUS_NON_FINITE_INPUT`, the wind unchanged.
+ *
+ * Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT.
+ *
+ * # Safety
+ * `a` is NULL or a live handle; `w` is NULL or 3 readable doubles.
+ */
+enum strato_status strato_airship_set_wind(struct strato_airship *a, const double *w);
+
+/**
+ * The air data at time `t` (the time the state is at: the `t + h` of the last step), 3
+ * doubles: airspeed [m/s] (|v_r|, the body velocity relative to the air), angle of attack
+ * alpha = atan2(w_r, u_r) [rad] and sideslip beta = asin(v_r / |v_r|) [rad] (both 0 at zero
+ * airspeed). In still air v_r is the body velocity.
+ *
+ * Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE.
+ *
+ * # Safety
+ * `a` is NULL or a live handle; `out` is NULL or 3 writable doubles.
+ */
+enum strato_status strato_airship_air_data(const struct strato_airship *a, double t, double *out);
+
+/**
+ * The total wind at the airship at time `t`, 3 doubles (north, east, down) [m/s]: the config's
+ * field (mean, profile, turbulence, gust) plus the held wind of `strato_airship_set_wind`, the
+ * `wind_north`, `wind_east`, `wind_down` of `strato simulate --csv`.
+ *
+ * Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE.
+ *
+ * # Safety
+ * `a` is NULL or a live handle; `out` is NULL or 3 writable doubles.
+ */
+enum strato_status strato_airship_wind(const struct strato_airship *a, double t, double *out);
 
 /**
  * Position and attitude x1 = (x, y, z, phi, theta, psi), 6 doubles: what a sensor measures.

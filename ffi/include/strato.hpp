@@ -2,7 +2,8 @@
 //
 // - RAII handles: strato::Controller, strato::Airship and strato::Metrics own their C handle,
 //   release it in their destructor, move, and do not copy.
-// - Six-vectors are std::array<double, 6> (strato::Vec6), in and out.
+// - Six-vectors are std::array<double, 6> (strato::Vec6), in and out; winds and air data are
+//   std::array<double, 3> (strato::Vec3).
 // - Errors: every fallible call returns a strato::Status (the C status with its message). Define
 //   STRATO_HPP_EXCEPTIONS to 1 before including this header to have a failed call throw
 //   strato::Error (with the handle's explanation) instead; the constructors that take a config
@@ -40,6 +41,8 @@ namespace strato {
 
 /// Six doubles: x, y, z, phi, theta, psi (or forces then torques).
 using Vec6 = std::array<double, 6>;
+/// Three doubles: a wind (north, east, down) or the air data (airspeed, alpha, beta).
+using Vec3 = std::array<double, 3>;
 using ControllerConfig = strato_controller_config;
 using AirshipConfig = strato_airship_config;
 using ConfigError = strato_config_error;
@@ -300,6 +303,16 @@ public:
     Status x1(Vec6 &out) const STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_x1(raw_, out.data())); }
     Status nu(Vec6 &out) const STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_nu(raw_, out.data())); }
     Status x2(Vec6 &out) const STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_x2(raw_, out.data())); }
+    /// Holds a uniform wind (north, east, down) [m/s], added to the config's wind field.
+    Status set_wind(const Vec3 &w) STRATO_HPP_NOEXCEPT { return detail::check(strato_airship_set_wind(raw_, w.data())); }
+    /// Airspeed [m/s], angle of attack and sideslip [rad] at time t.
+    Status air_data(double t, Vec3 &out) const STRATO_HPP_NOEXCEPT {
+        return detail::check(strato_airship_air_data(raw_, t, out.data()));
+    }
+    /// The total wind at the airship (north, east, down) [m/s] at time t.
+    Status wind(double t, Vec3 &out) const STRATO_HPP_NOEXCEPT {
+        return detail::check(strato_airship_wind(raw_, t, out.data()));
+    }
     ErrorText last_error() const noexcept { return text(strato_airship_last_error); }
 };
 

@@ -1,18 +1,32 @@
 //! `strato_airship`: an opaque handle on core's simulated airship (plant and its disturbance) so
 //! that a C program can close the loop without Rust. `strato_airship_step` is the plant half of
 //! the native `sampled` loop: RK4 substeps of at most max_step with u held, D(t) at stage times,
-//! and the simulation's bound on the airship's velocities.
-use crate::boundary::{boundary, try_vec6, write_config, SizedConfig};
+//! and the simulation's bound on the airship's velocities. The airship flies in the wind field
+//! of its config (`strato_wind`) plus a held uniform wind set from outside
+//! (`strato_airship_set_wind`, as the airship FMU's `wind` inputs), and reports its air data
+//! (docs/model.md, "Wind").
+use crate::boundary::{boundary, try_vec3, try_vec6, write_config, SizedConfig};
 use crate::config_error::strato_config_error;
 use crate::handle::{self, Castable, Configured, Memory};
 use crate::model::strato_model_params;
 use crate::status::strato_status;
+use crate::wind::strato_wind;
 use core::ffi::{c_char, c_void};
-use strato_core::{ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, StepError, Vector6};
+use strato_core::schema::ATMOSPHERE;
+use strato_core::{
+    Atmosphere, ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, StepError, Vector3, Vector6,
+    WindConfig,
+};
 
-/// Major version of the layout of `strato_airship_config`. Version 2 (this header) added the
-/// leading `size` field; version 1 (libstrato 0.1.0) is refused.
-pub const STRATO_AIRSHIP_CONFIG_VERSION: u32 = 2;
+/// Major version of the layout of `strato_airship_config`. Version 3 (this header) added
+/// `atmosphere` and `wind`; version 2 had added the leading `size` field. Older layouts are
+/// refused.
+pub const STRATO_AIRSHIP_CONFIG_VERSION: u32 = 3;
+
+/// `atmosphere`: the model's constant rho (the default).
+pub const STRATO_ATMOSPHERE_CONSTANT: i32 = 1;
+/// `atmosphere`: the ISA 1976 density at the airship's altitude.
+pub const STRATO_ATMOSPHERE_ISA: i32 = 2;
 
 /// `disturbance`: none.
 pub const STRATO_DISTURBANCE_NONE: i32 = 0;
@@ -20,7 +34,7 @@ pub const STRATO_DISTURBANCE_NONE: i32 = 0;
 pub const STRATO_DISTURBANCE_PAPER: i32 = 1;
 
 /// Everything an airship is built from. Start from `strato_airship_config_default(&cfg,
-/// sizeof cfg)`. Layout version 2 (`STRATO_AIRSHIP_CONFIG_VERSION`).
+/// sizeof cfg)`. Layout version 3 (`STRATO_AIRSHIP_CONFIG_VERSION`).
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +56,12 @@ pub struct strato_airship_config {
     pub disturbance_frequency_scale: f64,
     /// Longest RK4 substep [s] (1e-3).
     pub max_step: f64,
+    /// Air density of the plant: 1 = the model's constant rho, 2 = ISA 1976 at the altitude
+    /// (buoyancy scaled with it; the controller keeps the constant rho). Allowed: 1 (constant) or
+    /// 2 (isa). Default: 1 (constant).
+    pub atmosphere: i32,
+    /// The wind field (default: still air). `strato_airship_set_wind` adds a uniform wind to it.
+    pub wind: strato_wind,
 }
 
 // SAFETY: repr(C), and the first field is `size: u32`.
@@ -60,6 +80,8 @@ impl strato_airship_config {
             disturbance_scale: 1.0,
             disturbance_frequency_scale: 1.0,
             max_step: strato_core::ControllerConfig::default().max_step,
+            atmosphere: Atmosphere::default().code(),
+            wind: WindConfig::default().into(),
         }
     }
 
@@ -83,7 +105,10 @@ impl strato_airship_config {
         if state.x2().is_err() {
             return Err(ConfigError::at("initial_x1", 4, self.initial_x1[4], "|theta| away from 90 deg"));
         }
-        let plant = Plant::new(self.params.to_core()?, disturbance)?;
+        let mut atmosphere = Atmosphere::default();
+        ATMOSPHERE[0].assign(&mut atmosphere, 0, f64::from(self.atmosphere))?;
+        let wind = self.wind.to_core()?;
+        let plant = Plant::new(self.params.to_core()?, disturbance)?.with_environment(&wind, atmosphere)?;
         Ok((plant, state, self.max_step))
     }
 }
@@ -118,8 +143,12 @@ impl Configured for strato_airship {
 }
 
 impl SimulatedAirship {
-    /// Advances from t by h with u held; the state changes only if the step is accepted.
+    /// Advances from t by h with u held; the state changes only if the step is accepted (the
+    /// turbulence cache moves to t either way, which changes no result).
     fn step(&mut self, t: f64, u: &Vector6, h: f64) -> Result<(), strato_status> {
+        if t.is_finite() {
+            self.plant.sync_wind(t);
+        }
         let advanced = self.plant.advance(t, &self.state, u, h, self.max_step).and_then(|next| {
             next.check_bounds()?;
             Ok(next)
@@ -144,6 +173,32 @@ impl SimulatedAirship {
         }
         self.plant.extra = d;
         Ok(())
+    }
+
+    /// The held external wind (NED), if finite.
+    fn set_wind(&mut self, w: Vector3) -> Result<(), strato_status> {
+        if !w.iter().all(|x| x.is_finite()) {
+            return Err(strato_status::NonFiniteInput);
+        }
+        self.plant.set_external_wind(w);
+        Ok(())
+    }
+
+    /// (airspeed, alpha, beta) at time t.
+    fn air_data(&self, t: f64) -> Result<Vector3, strato_status> {
+        if !t.is_finite() {
+            return Err(strato_status::NonFiniteInput);
+        }
+        let a = self.plant.air_data(t, &self.state)?;
+        Ok(Vector3::new(a.airspeed, a.alpha, a.beta))
+    }
+
+    /// The total wind at the airship at time t (NED).
+    fn wind(&self, t: f64) -> Result<Vector3, strato_status> {
+        if !t.is_finite() {
+            return Err(strato_status::NonFiniteInput);
+        }
+        Ok(self.plant.wind_at(t, &self.state)?.0)
     }
 }
 
@@ -249,7 +304,7 @@ pub unsafe extern "C" fn strato_airship_free(a: *mut strato_airship) {
     boundary! { unsafe { handle::free(a) } }
 }
 
-/// Back to the initial state (the extra disturbance is kept).
+/// Back to the initial state (the extra disturbance and the held wind are kept).
 ///
 /// Statuses: OK, NULL_ARGUMENT.
 ///
@@ -301,6 +356,54 @@ pub unsafe extern "C" fn strato_airship_set_extra_disturbance(a: *mut strato_air
         // SAFETY: NULL or a live handle by contract.
         unsafe { handle::update(a, |a| a.set_extra_disturbance(d)) }
     }
+}
+
+/// Holds a uniform wind `w` = (north, east, down) [m/s] (NED: where the air moves to), added to
+/// the config's wind field from the next step on, until the next call; zero (the value at
+/// creation, kept by `strato_airship_reset`) leaves the field alone, bit for bit. This is the
+/// airship FMU's `wind.north`, `wind.east`, `wind.down`: a weather model can drive it between
+/// steps. A held value has no rate: changing it applies a step in the wind, whose impulse on the
+/// added mass is not modelled. A NaN or infinite component is refused with
+/// `STRATO_STATUS_NON_FINITE_INPUT`, the wind unchanged.
+///
+/// Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `w` is NULL or 3 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_set_wind(a: *mut strato_airship, w: *const f64) -> strato_status {
+    boundary! {
+        let w = try_vec3!(w);
+        // SAFETY: NULL or a live handle by contract.
+        unsafe { handle::update(a, |a| a.set_wind(w)) }
+    }
+}
+
+/// The air data at time `t` (the time the state is at: the `t + h` of the last step), 3
+/// doubles: airspeed [m/s] (|v_r|, the body velocity relative to the air), angle of attack
+/// alpha = atan2(w_r, u_r) [rad] and sideslip beta = asin(v_r / |v_r|) [rad] (both 0 at zero
+/// airspeed). In still air v_r is the body velocity.
+///
+/// Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `out` is NULL or 3 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_air_data(a: *const strato_airship, t: f64, out: *mut f64) -> strato_status {
+    boundary! { unsafe { handle::query(a, out, |a| a.air_data(t)) } }
+}
+
+/// The total wind at the airship at time `t`, 3 doubles (north, east, down) [m/s]: the config's
+/// field (mean, profile, turbulence, gust) plus the held wind of `strato_airship_set_wind`, the
+/// `wind_north`, `wind_east`, `wind_down` of `strato simulate --csv`.
+///
+/// Statuses: OK, NULL_ARGUMENT, NON_FINITE_INPUT, SINGULAR_ATTITUDE.
+///
+/// # Safety
+/// `a` is NULL or a live handle; `out` is NULL or 3 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn strato_airship_wind(a: *const strato_airship, t: f64, out: *mut f64) -> strato_status {
+    boundary! { unsafe { handle::query(a, out, |a| a.wind(t)) } }
 }
 
 /// Position and attitude x1 = (x, y, z, phi, theta, psi), 6 doubles: what a sensor measures.

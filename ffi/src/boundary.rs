@@ -116,13 +116,20 @@ macro_rules! try_vec6 {
     };
 }
 
+/// The three doubles behind a `const double *`, or return `STRATO_STATUS_NULL_ARGUMENT`.
+macro_rules! try_vec3 {
+    ($ptr:expr) => {
+        $crate::boundary::try_status!($crate::boundary::non_null(unsafe { $crate::boundary::read_vec3($ptr) }))
+    };
+}
+
 /// What a NULL pointer (a `None` from reading it) is refused with.
 #[inline]
 pub(crate) fn non_null<T>(value: Option<T>) -> Result<T, crate::status::strato_status> {
     value.ok_or(crate::status::strato_status::NullArgument)
 }
 
-pub(crate) use {boundary, try_config, try_handle, try_handle_mut, try_out, try_ref, try_status, try_vec6};
+pub(crate) use {boundary, try_config, try_handle, try_handle_mut, try_out, try_ref, try_status, try_vec3, try_vec6};
 
 /// A config struct whose first field is `size: u32`, the `sizeof` of the struct its header
 /// declares (the versioning rule of strato.h).
@@ -187,6 +194,20 @@ pub(crate) unsafe fn read_vec6(p: *const f64) -> Option<strato_core::Vector6> {
     Some(strato_core::Vector6::from(a))
 }
 
+/// Reads three doubles. `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `p` points to three readable, aligned doubles.
+#[inline]
+pub(crate) unsafe fn read_vec3(p: *const f64) -> Option<strato_core::Vector3> {
+    if p.is_null() {
+        return None;
+    }
+    // SAFETY: the caller guarantees three readable doubles behind p.
+    let a = unsafe { core::ptr::read(p as *const [f64; 3]) };
+    Some(strato_core::Vector3::from(a))
+}
+
 /// Writes six doubles.
 ///
 /// # Safety
@@ -214,6 +235,15 @@ impl Output for strato_core::Vector6 {
     unsafe fn write_to(self, p: *mut f64) {
         // SAFETY: as the caller guarantees.
         unsafe { write_vec6(p, &self) }
+    }
+}
+
+impl Output for strato_core::Vector3 {
+    type Target = f64;
+    unsafe fn write_to(self, p: *mut f64) {
+        let a: [f64; 3] = self.into();
+        // SAFETY: as the caller guarantees (three writable doubles).
+        unsafe { core::ptr::write(p as *mut [f64; 3], a) };
     }
 }
 

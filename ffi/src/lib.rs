@@ -39,6 +39,7 @@ pub mod metrics;
 pub mod model;
 pub mod status;
 pub mod version;
+pub mod wind;
 
 pub use airship::*;
 pub use config_error::strato_config_error;
@@ -48,6 +49,7 @@ pub use metrics::*;
 pub use model::*;
 pub use status::*;
 pub use version::*;
+pub use wind::*;
 
 /// The alignment of the storage given to the `strato_*_init` functions, in bytes (the
 /// `strato_*_storage` structs have it).

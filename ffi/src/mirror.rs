@@ -1,12 +1,14 @@
 //! The C config structs that mirror a core struct (`strato_controller_config` its
-//! `ControllerConfig` settings, `strato_model_params` all of `ModelParams`) name their fields as
+//! `ControllerConfig` settings, `strato_model_params` all of `ModelParams`, `strato_wind` the
+//! `[wind]` table's `WindConfig`) name their fields as
 //! the keys of core's parameter table (`strato_core::schema`). The conversion both ways is written
 //! once, here, over that table and its accessors: each struct only lists its field names (in
 //! [`mirror!`]), so no field is copied by hand anywhere.
 use strato_core::schema::{Kind, Parameter};
 use strato_core::ConfigError;
 
-/// A C field that holds one parameter: a double, six doubles (one per channel) or an int code.
+/// A C field that holds one parameter: a double, three or six doubles (one per channel), a
+/// whole number or an int code.
 pub(crate) trait Field {
     /// The value of channel i (a code as a double).
     fn get(&self, i: usize) -> f64;
@@ -29,6 +31,26 @@ impl Field for [f64; 6] {
     }
     fn set(&mut self, i: usize, v: f64) {
         self[i] = v;
+    }
+}
+
+impl Field for [f64; 3] {
+    fn get(&self, i: usize) -> f64 {
+        self[i]
+    }
+    fn set(&mut self, i: usize, v: f64) {
+        self[i] = v;
+    }
+}
+
+/// A whole number (the wind's seed), exchanged as a real by core's table (exact below 2^53;
+/// the table refuses larger ones).
+impl Field for u64 {
+    fn get(&self, _: usize) -> f64 {
+        *self as f64
+    }
+    fn set(&mut self, _: usize, v: f64) {
+        *self = v as u64;
     }
 }
 
@@ -93,6 +115,20 @@ pub(crate) fn import<M: Mirror>(c: &M, core: &mut M::Core) -> Result<(), ConfigE
                 Kind::Code(_) => p.assign(core, i, field.get(i))?,
                 Kind::Real => (p.set)(core, i, field.get(i)),
             }
+        }
+    }
+    Ok(())
+}
+
+/// Sets every parameter of the C struct `c` in `core`, each value checked by its table entry
+/// first (core's refusal naming the field, the channel, the value and the range): for tables
+/// whose checks do not depend on the other fields (the wind's), so that no value is dropped or
+/// rounded by its accessor unseen.
+pub(crate) fn import_checked<M: Mirror>(c: &M, core: &mut M::Core) -> Result<(), ConfigError> {
+    for p in M::table() {
+        let Some(field) = c.field(p.key) else { continue };
+        for i in 0..p.channels {
+            p.assign(core, i, field.get(i))?;
         }
     }
     Ok(())

@@ -74,6 +74,14 @@ fn header_declares_the_whole_api() {
         "strato_status strato_controller_new(",
         "void strato_controller_free(",
         "strato_status strato_airship_step(",
+        "strato_status strato_airship_set_wind(struct strato_airship *a, const double *w)",
+        "strato_status strato_airship_air_data(const struct strato_airship *a, double t, double *out)",
+        "strato_status strato_airship_wind(const struct strato_airship *a, double t, double *out)",
+        "#define STRATO_AIRSHIP_CONFIG_VERSION 3",
+        "#define STRATO_WIND_MAX_PROFILE 16",
+        "#define STRATO_ATMOSPHERE_ISA 2",
+        "strato_wind wind;",
+        "double profile[STRATO_WIND_MAX_PROFILE][3];",
         "strato_status strato_metrics_finish(",
         "const char *strato_status_message(int32_t status)",
         "const char *strato_version(void)",
@@ -126,5 +134,5 @@ fn every_fallible_function_documents_its_statuses() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 40, "functions returning strato_status");
+    assert_eq!(checked, 43, "functions returning strato_status");
 }

@@ -198,3 +198,42 @@ fn fresh_steps_with_declared_noise_never_allocate() {
         assert_eq!(during, 0, "the fresh-step path allocated {during} times");
     }
 }
+
+#[test]
+fn the_airship_in_wind_never_allocates() {
+    // The whole wind field (mean, profile, moderate turbulence, gust), the held wind, the air
+    // data and the wind at the airship, and their refusals, from construction in caller storage
+    // to release: a flight computer's plant model in the loop must not touch the heap.
+    unsafe {
+        let mut acfg = std::mem::zeroed::<strato_airship_config>();
+        strato_airship_config_default(&mut acfg, size_of_val(&acfg));
+        acfg.wind.mean = [2.0, 6.0, 0.0];
+        acfg.wind.turbulence_probability = 1e-3;
+        acfg.wind.gust_start = 0.5;
+        acfg.wind.gust_duration = 1.0;
+        acfg.wind.gust_amplitude = [1.0, 0.0, 0.0];
+        acfg.wind.profile_points = 2;
+        acfg.wind.profile[0] = [19_000.0, 1.0, 0.0];
+        acfg.wind.profile[1] = [21_000.0, 0.0, 1.0];
+        acfg.atmosphere = STRATO_ATMOSPHERE_ISA;
+        let before = allocations();
+        let mut astorage = strato_airship_storage { words: [0; STRATO_AIRSHIP_STORAGE_SIZE / 8] };
+        let mut a = null_mut();
+        let storage = (&mut astorage as *mut strato_airship_storage).cast();
+        assert_eq!(strato_airship_init(storage, size_of_val(&astorage), &acfg, &mut a, null_mut()), strato_status::Ok);
+        let (u, mut out, mut t) = ([100.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0; 3], 0.0);
+        for k in 0..300 {
+            let held = [0.1 * k as f64, -3.0, 0.0];
+            assert_eq!(strato_airship_set_wind(a, held.as_ptr()), strato_status::Ok);
+            assert_eq!(strato_airship_set_wind(a, [f64::NAN, 0.0, 0.0].as_ptr()), strato_status::NonFiniteInput);
+            assert_eq!(strato_airship_step(a, t, u.as_ptr(), 0.01), strato_status::Ok);
+            t += 0.01;
+            assert_eq!(strato_airship_air_data(a, t, out.as_mut_ptr()), strato_status::Ok);
+            assert_eq!(strato_airship_wind(a, t, out.as_mut_ptr()), strato_status::Ok);
+            assert_eq!(strato_airship_air_data(a, f64::NAN, out.as_mut_ptr()), strato_status::NonFiniteInput);
+        }
+        strato_airship_free(a);
+        let during = allocations() - before;
+        assert_eq!(during, 0, "the airship in wind allocated {during} times");
+    }
+}

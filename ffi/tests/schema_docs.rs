@@ -1,13 +1,14 @@
 //! The doc comments of the config fields in strato.h are core's parameter table's words
 //! (`strato_core::schema`): description, unit, allowed range and default, for every setting of
-//! `strato_controller_config` and every parameter of `strato_model_params`. A field that drifts
+//! `strato_controller_config`, every parameter of `strato_model_params`, every key of the wind
+//! table in `strato_wind` and the airship's `atmosphere`. A field that drifts
 //! from the table, a table entry without its field, or a field the table does not know (other
 //! than the C-only ones) fails here.
 //! Print the expected comments: `STRATO_PRINT_SCHEMA_DOCS=1 cargo test -p strato-ffi --test schema_docs -- --nocapture`.
 use std::collections::BTreeMap;
 use std::path::Path;
 use strato_core::schema::{self, Kind, Parameter};
-use strato_core::{ControllerConfig, ModelParams};
+use strato_core::{Atmosphere, ControllerConfig, ModelParams, WindConfig};
 
 /// The sentence a field's comment must begin with, from its table entry and its default.
 fn expected<C: 'static>(p: &Parameter<C>, default: &C, default_note: &str) -> String {
@@ -110,6 +111,28 @@ fn config_comments_are_the_parameter_table() {
     assert_eq!(n, schema::CONTROLLER.len() + schema::CONTROLLER_INITIAL.len());
     let m = check("strato_model_params", schema::MODEL.iter(), &ModelParams::strato80(), " (strato80)", &[], print);
     assert_eq!(m, 21);
+    let w =
+        check("strato_wind", schema::WIND.iter(), &WindConfig::default(), "", &["profile", "profile_points"], print);
+    assert_eq!(w, schema::WIND.len());
+    let a = check(
+        "strato_airship_config",
+        schema::ATMOSPHERE.iter(),
+        &Atmosphere::default(),
+        "",
+        &[
+            "size",
+            "params",
+            "initial_x1",
+            "initial_nu",
+            "disturbance",
+            "disturbance_scale",
+            "disturbance_frequency_scale",
+            "max_step",
+            "wind",
+        ],
+        print,
+    );
+    assert_eq!(a, 1);
 }
 
 #[test]
@@ -129,6 +152,11 @@ fn code_macros_are_the_table_codes() {
         ),
         ("reference", &[(STRATO_REFERENCE_HELIX, "helix"), (STRATO_REFERENCE_EXTERNAL, "external")]),
     ];
+    assert_eq!(
+        [(STRATO_ATMOSPHERE_CONSTANT, "constant"), (STRATO_ATMOSPHERE_ISA, "isa")].as_slice(),
+        Atmosphere::CODES,
+        "atmosphere"
+    );
     for (key, codes) in c_codes {
         let table = match key {
             "reference" => schema::REFERENCE_SOURCE_CODES,

@@ -3,7 +3,7 @@
  * measurements, an invalid gain or observer setting, a bad declared noise or disturbance rate,
  * a bad freshness mask, a singular attitude, a diverging measurement, bad step sizes and
  * intervals, bad codes, a config of another version, bad caller storage, a bad observer-gains
- * request or RMS start) must return
+ * request or RMS start, a non-finite wind or a bad wind table) must return
  * its own status with a message, never crash, write no output, and leave the handle exactly as
  * it was. Prints one line per failed check and "N passed, M failed" at the end.
  */
@@ -728,6 +728,103 @@ static void sensor_settings(void) {
     strato_metrics_free(m);
 }
 
+/* The wind: the held wind of strato_airship_set_wind (NULL, NaN and infinity in each component),
+ * the air data and the wind at the airship (NULL, a non-finite time), and the config's wind
+ * table and atmosphere (each refused value names its section, key, channel, value and range).
+ * A refusal writes nothing and changes nothing: the next step equals a twin's that never saw it. */
+static void wind_settings(void) {
+    static const double W[3] = {3.0, -8.0, 0.25};
+    const double u[6] = {150.0, -20.0, 30.0, 0.0, 50.0, -80.0};
+    double bad[3], out[3], canary[3] = {7.0, 7.0, 7.0}, x_a[6], x_b[6], nu_a[6], nu_b[6];
+    strato_airship_config acfg;
+    strato_config_error err;
+    strato_airship *a = NULL, *twin = NULL, *untouched = (strato_airship *)&err, *made = untouched;
+    int i;
+    const double nonfinite[2] = {NAN, INFINITY};
+
+    strato_airship_config_default(&acfg, sizeof acfg);
+    CHECK(acfg.atmosphere == STRATO_ATMOSPHERE_CONSTANT && acfg.wind.mean[0] == 0.0 && acfg.wind.profile_points == 0 &&
+              acfg.wind.turbulence_step == 0.05,
+          "the default airship flies in still air of constant density");
+    CHECK(strato_airship_new(&acfg, &a, NULL) == STRATO_STATUS_OK && strato_airship_new(&acfg, &twin, NULL) == STRATO_STATUS_OK,
+          "airships built");
+    EXPECT(strato_airship_set_wind(a, W), STRATO_STATUS_OK);
+    EXPECT(strato_airship_set_wind(twin, W), STRATO_STATUS_OK);
+    EXPECT_NULLS(strato_airship_set_wind, a, W);
+    for (i = 0; i < 6; i++) {
+        memcpy(bad, W, sizeof bad);
+        bad[i % 3] = i < 3 ? NAN : -INFINITY;
+        EXPECT(strato_airship_set_wind(a, bad), STRATO_STATUS_NON_FINITE_INPUT);
+    }
+    EXPECT(strato_airship_wind(a, 0.0, out), STRATO_STATUS_OK);
+    CHECK(memcmp(out, W, sizeof out) == 0, "the held wind is kept through the refusals");
+    for (i = 0; i < 2; i++) {
+        memcpy(out, canary, sizeof out);
+        EXPECT(strato_airship_air_data(a, nonfinite[i], out), STRATO_STATUS_NON_FINITE_INPUT);
+        EXPECT(strato_airship_wind(a, nonfinite[i], out), STRATO_STATUS_NON_FINITE_INPUT);
+        CHECK(memcmp(out, canary, sizeof out) == 0, "a refused air-data or wind query writes nothing");
+    }
+    EXPECT(strato_airship_air_data(NULL, 0.0, out), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_airship_air_data(a, 0.0, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_airship_wind(NULL, 0.0, out), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_airship_wind(a, 0.0, NULL), STRATO_STATUS_NULL_ARGUMENT);
+    EXPECT(strato_airship_step(a, 0.0, u, 0.01), STRATO_STATUS_OK);
+    EXPECT(strato_airship_step(twin, 0.0, u, 0.01), STRATO_STATUS_OK);
+    strato_airship_x1(a, x_a);
+    strato_airship_x1(twin, x_b);
+    strato_airship_nu(a, nu_a);
+    strato_airship_nu(twin, nu_b);
+    CHECK(memcmp(x_a, x_b, sizeof x_a) == 0 && memcmp(nu_a, nu_b, sizeof nu_a) == 0,
+          "after refused wind calls the airship steps as its twin");
+    EXPECT(strato_airship_air_data(a, 0.01, out), STRATO_STATUS_OK);
+    CHECK(out[0] > 0.0 && isfinite(out[1]) && isfinite(out[2]), "air data of a moving airship");
+    strato_airship_free(a);
+    strato_airship_free(twin);
+
+    strato_airship_config_default(&acfg, sizeof acfg);
+    acfg.wind.mean[1] = NAN;
+    EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.section, "wind") == 0 && strcmp(err.field, "mean") == 0 && err.index == 1 && isnan(err.value),
+          "wind.mean[1] = NaN names wind.mean, channel 1");
+    CHECK(strcmp(err.message, "invalid wind.mean[2] = NaN: allowed a finite number") == 0, "wind.mean[1] = NaN: message");
+    printf("wind.mean[1] = NaN -> %s\n", err.message);
+    strato_airship_config_default(&acfg, sizeof acfg);
+    acfg.wind.turbulence_probability = 0.5;
+    EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.field, "turbulence_probability") == 0 && err.value == 0.5 &&
+              strcmp(err.allowed, "0 or one of 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6") == 0,
+          "turbulence_probability = 0.5 names the key and the allowed figures");
+    strato_airship_config_default(&acfg, sizeof acfg);
+    acfg.wind.seed = (uint64_t)1 << 53;
+    EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.field, "seed") == 0 && err.value == 9007199254740992.0, "seed = 2^53 is refused, not rounded");
+    strato_airship_config_default(&acfg, sizeof acfg);
+    acfg.wind.profile_points = STRATO_WIND_MAX_PROFILE + 1;
+    EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.field, "profile_points") == 0 && err.value == 17.0, "profile_points = 17 names profile_points");
+    strato_airship_config_default(&acfg, sizeof acfg);
+    acfg.wind.profile_points = 2;
+    acfg.wind.profile[0][0] = 20000.0;
+    acfg.wind.profile[1][0] = 19000.0;
+    EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.field, "profile") == 0 && err.index == 1 && err.value == 19000.0,
+          "a decreasing profile names profile[1]");
+    strato_airship_config_default(&acfg, sizeof acfg);
+    acfg.wind.turbulence_sigma = 1.0; /* no mean wind and no airspeed: the field is never crossed */
+    EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+    CHECK(strcmp(err.field, "turbulence_airspeed") == 0, "turbulence without an airspeed names turbulence_airspeed");
+    for (i = 0; i < 3; i++) {
+        static const int32_t codes[3] = {0, 3, -1};
+        strato_airship_config_default(&acfg, sizeof acfg);
+        acfg.atmosphere = codes[i];
+        EXPECT(strato_airship_new(&acfg, &made, &err), STRATO_STATUS_INVALID_CONFIG);
+        CHECK(strcmp(err.field, "atmosphere") == 0 && err.value == (double)codes[i] &&
+                  strcmp(err.allowed, "1 (constant) or 2 (isa)") == 0,
+              "a bad atmosphere code names atmosphere and its codes");
+    }
+    CHECK(made == untouched, "no airship written by a refused wind config");
+}
+
 static void status_messages(void) {
     int s;
     for (s = -3; s < 120; s++) {
@@ -750,6 +847,7 @@ int main(void) {
     bad_intervals();
     caller_storage();
     sensor_settings();
+    wind_settings();
     status_messages();
     printf("bad_arguments: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;

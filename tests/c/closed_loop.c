@@ -8,7 +8,11 @@
  * compares them with the native sampled simulation and across targets.
  *
  * Usage: closed_loop [duration_s] [bnftsmc|bsmc] [sample_time_s] [discrete|eso] [position_every]
- *        (defaults: 200 bnftsmc 0.01 discrete 1: a flight computer's 100 Hz loop)
+ *                    [wind_north wind_east wind_down]
+ *        (defaults: 200 bnftsmc 0.01 discrete 1, still air: a flight computer's 100 Hz loop)
+ * With a wind (m/s, NED) the airship holds it through strato_airship_set_wind, as the native
+ * run does with `[wind] mean = [north, east, down]`; "air_data" (airspeed, alpha, beta) and
+ * "wind" at the end are printed beside the metrics.
  * With position_every = n > 1 the position group is a new measurement only every n-th sample
  * (a 10 Hz GNSS under a 100 Hz loop for n = 10): the loop holds the last position fix in y and
  * says so with strato_controller_step_fresh, as `strato simulate` does with `[sensors]
@@ -74,7 +78,7 @@ static void print_bits(const char *key, const double *v, int n, int last) {
 }
 
 static void print_result(const strato_metrics *m, const double x1[6], const double x2_hat[6], const double u[6],
-                         uint64_t trace) {
+                         uint64_t trace, const double air_data[3], const double wind[3]) {
     static const char *const names[8] = {"iae_pos",   "iae_att",    "itae_pos",  "itae_att",
                                          "ise_force", "ise_torque", "settle_1m", "settle_0p1m"};
     const double *e = m->final_error;
@@ -91,6 +95,8 @@ static void print_result(const strato_metrics *m, const double x1[6], const doub
     print_scalar("rms_pos", m->rms_pos);
     print_scalar("rms_att", m->rms_att);
     print_scalar("final_position_error", sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
+    printf("\"air_data\": [%.17g, %.17g, %.17g], ", air_data[0], air_data[1], air_data[2]);
+    printf("\"wind\": [%.17g, %.17g, %.17g], ", wind[0], wind[1], wind[2]);
     printf("\"bits\": {");
     print_bits("scalars", scalars, 8, 0);
     print_bits("final_error", m->final_error, 6, 0);
@@ -108,6 +114,9 @@ int main(int argc, char **argv) {
     double dt = argc > 3 ? atof(argv[3]) : 0.01;
     const char *observer = argc > 4 ? argv[4] : "discrete";
     long position_every = argc > 5 ? atol(argv[5]) : 1;
+    const double held_wind[3] = {argc > 6 ? atof(argv[6]) : 0.0, argc > 7 ? atof(argv[7]) : 0.0,
+                                 argc > 8 ? atof(argv[8]) : 0.0};
+    double air_data[3], wind[3];
     strato_controller_config cfg;
     strato_airship_config plant_cfg;
     strato_config_error err;
@@ -160,6 +169,7 @@ int main(int argc, char **argv) {
         return 1;
     }
     if (!check(NEW_METRICS(dt, 0.5 * duration, &acc), "making the metrics accumulator")) return 1;
+    if (argc > 6 && !check(strato_airship_set_wind(ship, held_wind), "strato_airship_set_wind")) return 1;
 
     steps = (long)floor(duration / dt + 0.5);
     for (k = 0; k < steps && ok; k++) {
@@ -192,8 +202,10 @@ int main(int argc, char **argv) {
     ok = ok && check(strato_airship_x1(ship, y), "strato_airship_x1")
         && check(strato_controller_tracking_error(ctrl, t, y, e), "strato_controller_tracking_error")
         && check(strato_metrics_finish(acc, t, e, &metrics), "strato_metrics_finish")
-        && check(strato_controller_x2_hat(ctrl, x2_hat), "strato_controller_x2_hat");
-    if (ok) print_result(&metrics, y, x2_hat, u, trace);
+        && check(strato_controller_x2_hat(ctrl, x2_hat), "strato_controller_x2_hat")
+        && check(strato_airship_air_data(ship, t, air_data), "strato_airship_air_data")
+        && check(strato_airship_wind(ship, t, wind), "strato_airship_wind");
+    if (ok) print_result(&metrics, y, x2_hat, u, trace, air_data, wind);
 
     strato_metrics_free(acc);
     strato_airship_free(ship);

@@ -111,6 +111,29 @@ int check_sensors(strato::ControllerConfig cfg) {
     return 0;
 }
 
+// The wind calls: a held wind is the wind at the airship and changes its air data; a NaN
+// component is refused (as a status or an exception) and keeps the held wind.
+int check_wind(const strato::AirshipConfig &cfg) {
+    strato::Airship ship;
+    strato::Status s = strato::Airship::create(cfg, ship);
+    const strato::Vec3 w{3.0, -8.0, 0.25}, bad{0.0, NAN, 0.0};
+    strato::Vec3 still{}, air{}, at{};
+    if (!s || !(s = ship.air_data(0.0, still)) || !(s = ship.set_wind(w))) return fail("set_wind", s);
+#if STRATO_HPP_EXCEPTIONS
+    try {
+        (void)ship.set_wind(bad);
+        return fail("a NaN wind did not throw", strato::Status());
+    } catch (const strato::Error &e) {
+        if (e.status() != STRATO_STATUS_NON_FINITE_INPUT) return fail(e.what(), e.status());
+    }
+#else
+    if (ship.set_wind(bad) != STRATO_STATUS_NON_FINITE_INPUT) return fail("a NaN wind", strato::Status());
+#endif
+    if (!(s = ship.wind(0.0, at)) || at != w) return fail("the held wind is the wind at the airship", s);
+    if (!(s = ship.air_data(0.0, air)) || air[0] == still[0]) return fail("the wind changes the airspeed", s);
+    return 0;
+}
+
 }  // namespace
 
 // Counting replacements of the global allocation functions (the nothrow and array forms call
@@ -138,6 +161,7 @@ int main(int argc, char **argv) {
     cfg.sample_time = dt;
     if (check_handles(cfg) != 0 || check_refusal(cfg) != 0 || check_sensors(cfg) != 0) return 1;
     if (!(s = strato::default_config(plant_cfg))) return fail("airship config", s);
+    if (check_wind(plant_cfg) != 0) return 1;
 
     strato::Controller ctrl;
     strato::Airship ship;

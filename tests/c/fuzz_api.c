@@ -211,7 +211,11 @@ static const size_t controller_ints[] = {offsetof(strato_controller_config, law)
 static const field airship_doubles[] = {
     DOUBLE_FIELD(strato_airship_config, params), DOUBLE_FIELD(strato_airship_config, initial_x1),
     DOUBLE_FIELD(strato_airship_config, initial_nu), DOUBLE_FIELD(strato_airship_config, disturbance_scale),
-    DOUBLE_FIELD(strato_airship_config, disturbance_frequency_scale)};
+    DOUBLE_FIELD(strato_airship_config, disturbance_frequency_scale), DOUBLE_FIELD(strato_airship_config, wind.mean),
+    DOUBLE_FIELD(strato_airship_config, wind.turbulence_probability), DOUBLE_FIELD(strato_airship_config, wind.turbulence_sigma),
+    DOUBLE_FIELD(strato_airship_config, wind.turbulence_length), DOUBLE_FIELD(strato_airship_config, wind.turbulence_step),
+    DOUBLE_FIELD(strato_airship_config, wind.gust_start), DOUBLE_FIELD(strato_airship_config, wind.gust_duration),
+    DOUBLE_FIELD(strato_airship_config, wind.gust_amplitude), DOUBLE_FIELD(strato_airship_config, wind.profile)};
 
 static void mutate_doubles(void *cfg, const field *fields, size_t n) {
     const field *f = &fields[below((unsigned)n)];
@@ -242,12 +246,35 @@ static void make_controller_config(strato_controller_config *cfg) {
 static void make_airship_config(strato_airship_config *cfg) {
     unsigned k, changes = below(3);
     strato_airship_config_default(cfg, sizeof *cfg);
+    if (chance(30)) {
+        /* A valid wind field: a mean, a profile and a gust. (Not turbulence: its generator's
+         * work grows with the time it is asked at, and this driver passes any time.) */
+        cfg->wind.mean[0] = 4.0;
+        cfg->wind.mean[1] = -7.0;
+        cfg->wind.gust_start = 5.0;
+        cfg->wind.gust_duration = 10.0;
+        cfg->wind.gust_amplitude[1] = 3.0;
+        cfg->wind.profile_points = 2;
+        cfg->wind.profile[0][0] = 19000.0;
+        cfg->wind.profile[1][0] = 21000.0;
+        cfg->wind.profile[1][1] = 2.0;
+        if (chance(50)) cfg->atmosphere = STRATO_ATMOSPHERE_ISA;
+    }
     for (k = 0; k < changes; k++) {
         if (chance(80)) {
             mutate_doubles(cfg, airship_doubles, sizeof airship_doubles / sizeof airship_doubles[0]);
-        } else {
+        } else if (chance(50)) {
             cfg->disturbance = any_code();
+        } else if (chance(50)) {
+            cfg->atmosphere = any_code();
+        } else {
+            cfg->wind.profile_points = chance(70) ? below(STRATO_WIND_MAX_PROFILE + 2) : (uint32_t)next_u64();
         }
+    }
+    /* Turbulence only with a sensible profile of times (see above): never from the fuzzed doubles. */
+    if (cfg->wind.turbulence_probability != 0.0 || cfg->wind.turbulence_sigma != 0.0) {
+        cfg->wind.turbulence_probability = 0.0;
+        cfg->wind.turbulence_sigma = 0.0;
     }
     if (chance(10)) cfg->max_step = any_max_step();
     if (chance(5)) cfg->size = chance(50) ? 1 : cfg->size - 8;
@@ -564,7 +591,7 @@ static void call_airship(void) {
     double u[6], x_before[6], nu_before[6], x_after[6], nu_after[6];
     strato_status s;
     size_t len;
-    unsigned which = below(9);
+    unsigned which = below(11);
     paint(&b);
     if (a != NULL) {
         strato_airship_x1(a, x_before);
@@ -608,6 +635,24 @@ static void call_airship(void) {
         len = chance(10) ? 0 : below(600);
         expect_text(strato_airship_last_error(a, (char *)maybe(b.bytes), len), S_OK | S_NULL, "strato_airship_last_error", &b, len);
         return;
+    case 7: {
+        unsigned k;
+        for (k = 0; k < 3; k++) u[k] = chance(80) ? (unit() - 0.5) * 40.0 : any_double();
+        if (chance(20)) u[below(3)] = chance(50) ? NAN : -INFINITY;
+        s = expect(strato_airship_set_wind(a, (const double *)maybe(u)), S_OK | S_NULL | BIT(STRATO_STATUS_NON_FINITE_INPUT),
+                   "strato_airship_set_wind");
+        return;
+    }
+    case 8: {
+        static strato_status (*const read[2])(const strato_airship *, double, double *) = {strato_airship_air_data,
+                                                                                            strato_airship_wind};
+        static const char *const names[2] = {"strato_airship_air_data", "strato_airship_wind"};
+        unsigned k = below(2);
+        s = expect(read[k](a, chance(80) ? unit() * 200.0 : any_double(), (double *)maybe(b.bytes)),
+                   S_OK | S_NULL | BIT(STRATO_STATUS_NON_FINITE_INPUT) | BIT(STRATO_STATUS_SINGULAR_ATTITUDE), names[k]);
+        check(untouched(&b, s == STRATO_STATUS_OK ? 3 * sizeof(double) : 0), names[k], "out");
+        return;
+    }
     default:
         RELEASE(strato_airship_free, a, ships, slot);
         return;
@@ -705,7 +750,7 @@ int main(int argc, char **argv) {
     printf("\n");
     /* Every exported function was called, and each returned OK at least once: the sequences
      * reach past the argument checks. */
-    check(tally_count == 50, "fuzz_api", "not every one of the 50 exported functions was called");
+    check(tally_count == 53, "fuzz_api", "not every one of the 53 exported functions was called");
     for (i = 0; i < tally_count; i++) check((tallies[i].seen & 1) != 0, tallies[i].name, "never succeeded");
     printf("fuzz_api: %ld failed checks\n", failures);
     return failures == 0 ? 0 : 1;

@@ -5,7 +5,8 @@
 # a program built against the version-1 header refused, valgrind memcheck, AddressSanitizer/UBSan,
 # the bad-argument program, and the C timing figures. A 10 Hz GNSS under the 100 Hz loop
 # (strato_controller_step_fresh) against `strato simulate` with `[sensors] position_rate = 10`,
-# and a program built against the version-2 header refused.
+# and a program built against the version-2 header refused. A held wind against `strato
+# simulate` with that `[wind] mean`, and a program built against the version-2 airship config.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -53,6 +54,7 @@ cc "${CFLAGS[@]}" $here/bench_step.c -o "$out/bench_step" "$release/libstrato.a"
 # old_header.c sees only the version-1 header (no -I ffi/include).
 cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header.c -o "$out/old_header" "${SHARED[@]}"
 cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header_v2.c -o "$out/old_header_v2" "${SHARED[@]}"
+cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header_v3.c -o "$out/old_header_v3" "${SHARED[@]}"
 c++ -std=c++17 -Wall -Wextra -Werror -pedantic -I ffi/include $here/header_cpp.cpp -o "$out/header_cpp" -L"$release" -lstrato -Wl,-rpath,"$release"
 # ldd's output is read whole before grep: with pipefail, `ldd | grep -q` fails when grep stops
 # reading early and ldd dies of SIGPIPE.
@@ -93,6 +95,23 @@ for law in bnftsmc bsmc; do
   compare "10 Hz GNSS under 100 Hz, 200 s $law (strato_controller_step_fresh) = strato simulate position_rate = 10" \
     "$out/shared_gnss_$law.json" "$out/native_gnss_$law.json"
 done
+# A wind held through strato_airship_set_wind (the airship FMU's wind inputs) is the native run
+# with the same wind as the scenario's mean: 200 s at 100 Hz, both laws, every metric exactly.
+printf '[wind]\nmean = [3.0, -8.0, 0.25]\n' > "$out/wind.toml"
+for law in bnftsmc bsmc; do
+  strato simulate "$out/wind.toml" --measurement sampled --dt 0.01 --duration 200 --json --law $law > "$out/native_wind_$law.json" 2>/dev/null
+  "$out/closed_loop_shared" 200 $law 0.01 discrete 1 3.0 -8.0 0.25 > "$out/shared_wind_$law.json"
+  compare "held wind (3, -8, 0.25) m/s, 200 s at 100 Hz $law (strato_airship_set_wind) = strato simulate [wind] mean" \
+    "$out/shared_wind_$law.json" "$out/native_wind_$law.json"
+done
+if python3 - "$out/shared_wind_bnftsmc.json" "$out/shared_100hz_bnftsmc.json" <<'PY'
+import json, sys
+w, still = (json.load(open(p)) for p in sys.argv[1:])
+print(f"[c]   in the wind: final |zeta_e| = {w['final_position_error']:.3e} m (still air {still['final_position_error']:.3e} m), "
+      f"airspeed {w['air_data'][0]:.3f} m/s (still air {still['air_data'][0]:.3f} m/s), wind {w['wind']}")
+sys.exit(0 if w["wind"] == [3.0, -8.0, 0.25] and w["air_data"][0] != still["air_data"][0] and w["bits"] != still["bits"] else 1)
+PY
+then ok "the held wind is the wind at the airship and changes the run and its airspeed"; else fail "held wind readouts"; fi
 
 # aarch64 Linux (the flight computers' other architecture): libstrato cross-built, the same
 # closed loop cross-compiled, run under qemu-aarch64, and every printed double (the final state,
@@ -315,6 +334,7 @@ echo "[c] bad arguments, config versions"
 "$out/bad_arguments" && ok "bad_arguments" || fail "bad_arguments"
 "$out/old_header" && ok "a program built against the version-1 header is refused" || fail "old_header"
 "$out/old_header_v2" && ok "a program built against the version-2 header is refused" || fail "old_header_v2"
+"$out/old_header_v3" && ok "a program built against the version-2 airship config (header v3) is refused" || fail "old_header_v3"
 
 echo "[c] API fuzzing: every exported function in random order with random arguments (fixed seed)"
 cc "${CFLAGS[@]}" $here/fuzz_api.c -o "$out/fuzz_api" "${SHARED[@]}"
@@ -357,6 +377,7 @@ fi
 "${VG[@]}" "$out/diverged" > /dev/null && ok "valgrind diverged" || fail "valgrind diverged"
 "${VG[@]}" "$out/old_header" > /dev/null && ok "valgrind old_header" || fail "valgrind old_header"
 "${VG[@]}" "$out/old_header_v2" > /dev/null && ok "valgrind old_header_v2" || fail "valgrind old_header_v2"
+"${VG[@]}" "$out/old_header_v3" > /dev/null && ok "valgrind old_header_v3" || fail "valgrind old_header_v3"
 if "${VG[@]}" "$out/closed_loop_shared" 20 bnftsmc 0.01 discrete 10 > "$out/valgrind_gnss.json"; then
   ok "valgrind closed loop with a 10 Hz GNSS (strato_controller_step_fresh)"
 else
