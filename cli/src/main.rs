@@ -6,6 +6,7 @@ mod campaign;
 mod exit;
 mod fmi;
 mod paper;
+mod reference_table;
 mod scenario_file;
 mod simulate;
 mod tune;

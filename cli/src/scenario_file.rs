@@ -134,15 +134,21 @@ fn text_of(path: &std::path::Path) -> Result<String, ScenarioError> {
     std::fs::read_to_string(path).map_err(|e| ScenarioError(format!("{}: {e}", path.display())))
 }
 
-/// Reads, parses and validates a scenario file.
+/// Reads, parses and validates a scenario file (with its reference table, if it has one).
 pub fn load(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
-    parse(&text_of(path)?, &path.display().to_string())
+    let s = read(path)?;
+    s.validate().map_err(|e| ScenarioError(format!("{}: {e}", path.display())))?;
+    Ok(s)
 }
 
 /// Reads and parses a scenario file whose command-line overrides come before its validation
-/// (`simulate --measurement sampled` on a file with sensor rates is valid as run).
+/// (`simulate --measurement sampled` on a file with sensor rates is valid as run); a
+/// `kind = "table"` reference's CSV is read relative to the file.
 pub fn read(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
-    parse_unvalidated(&text_of(path)?, &path.display().to_string())
+    let mut s = parse_unvalidated(&text_of(path)?, &path.display().to_string())?;
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    crate::reference_table::load(&mut s, dir).map_err(ScenarioError)?;
+    Ok(s)
 }
 
 #[cfg(test)]
