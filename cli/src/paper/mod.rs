@@ -1,6 +1,8 @@
 //! `strato paper`: the paper's scenario (docs/scenario.md) for BNFTSMC and BSMC. Table 2 comes
 //! from `continuous` measurement (the paper's analysis: plant, ESO and auxiliary system in one
-//! RK4 step); "As deployed" runs the same laws as a digital controller (`sampled`), with the
+//! RK4 step); "Tuned" runs it again with the gains `strato tune` found for each law
+//! ([`tuned`], the shipped scenarios/tuned/ files); "As deployed" runs the same laws as a digital
+//! controller (`sampled`), with the
 //! paper's ESO and the discrete observer, from 5 Hz to 5 kHz ([`deployed`]). CSVs,
 //! figures 4-18 and `report.html`. All runs go through one rayon pool.
 pub mod deployed;
@@ -9,12 +11,14 @@ pub mod real_sensors;
 pub mod report;
 pub mod runs;
 pub mod table;
+pub mod tuned;
 
 use figures::Trace;
 use indicatif::{ProgressBar, ProgressStyle};
 use runs::{run_all, Job, RunResult};
 use std::path::PathBuf;
 use strato_core::{Law, Measurement, ObserverKind, Scenario};
+use tuned::TunedGains;
 
 /// Options of `strato paper`.
 pub struct PaperOptions {
@@ -32,8 +36,9 @@ pub struct PaperOptions {
     pub omega_o: Option<[f64; 6]>,
 }
 
-/// The jobs of `strato paper`: the two continuous runs, then the sampled sweep.
-pub fn jobs(opts: &PaperOptions) -> Vec<Job> {
+/// The jobs of `strato paper`: the two continuous runs, the two with tuned gains, then the
+/// sampled sweep.
+pub fn jobs(opts: &PaperOptions, tuned: &[TunedGains]) -> Vec<Job> {
     let mut v = Vec::new();
     for law in [Law::Bnftsmc, Law::Bsmc] {
         v.push(Job {
@@ -43,6 +48,18 @@ pub fn jobs(opts: &PaperOptions) -> Vec<Job> {
             dt: opts.dt,
             csv: true,
             trace: true,
+            controller: None,
+        });
+    }
+    for g in tuned {
+        v.push(Job {
+            law: g.law,
+            measurement: Measurement::Continuous,
+            observer: ObserverKind::Eso,
+            dt: opts.dt,
+            csv: false,
+            trace: false,
+            controller: Some(g.controller),
         });
     }
     for law in [Law::Bnftsmc, Law::Bsmc] {
@@ -55,6 +72,7 @@ pub fn jobs(opts: &PaperOptions) -> Vec<Job> {
                     dt: 1.0 / rate,
                     csv: rate == deployed::CSV_RATE_HZ,
                     trace: false,
+                    controller: None,
                 });
             }
         }
@@ -73,7 +91,8 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
         return Err(format!("invalid --csv-interval = {}: allowed >= 0 s (0 = every step)", opts.csv_interval));
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    let jobs = jobs(opts);
+    let gains = tuned::shipped()?;
+    let jobs = jobs(opts, &gains);
     for j in &jobs {
         j.scenario(&base).validate().map_err(|e| e.to_string())?;
     }
@@ -92,8 +111,10 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
+    let (tuned_runs, results): (Vec<RunResult>, Vec<RunResult>) =
+        results.drain(..).partition(|r| r.job.controller.is_some());
     let (mut continuous, sampled): (Vec<RunResult>, Vec<RunResult>) =
-        results.drain(..).partition(|r| r.job.measurement == Measurement::Continuous);
+        results.into_iter().partition(|r| r.job.measurement == Measurement::Continuous);
     let metrics = |law: Law| -> Result<strato_core::Metrics, String> {
         let r = continuous.iter().find(|r| r.job.law == law).expect("ran");
         match &r.outcome {
@@ -110,6 +131,14 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     let mut text = table::render(&title, &bsmc, &bnft, true);
     text += "Our airship parameters are assumed (docs/model.md), so the paper's digits are not expected;\n\
              the comparison is printed as it comes out, nothing tuned.\n\n";
+    let tuned_metrics = |law: Law| -> Result<strato_core::Metrics, String> {
+        let r = tuned_runs.iter().find(|r| r.job.law == law).ok_or("no tuned run")?;
+        r.outcome.as_ref().map(|f| f.metrics).map_err(|e| crate::simulate::refusal(e.t, &e.error))
+    };
+    let (tuned_bsmc, tuned_bnft) = (tuned_metrics(Law::Bsmc), tuned_metrics(Law::Bnftsmc));
+    let runs = tuned::Runs { paper: (&bsmc, &bnft), tuned: (&tuned_bsmc, &tuned_bnft) };
+    text += &tuned::section(&base, &gains, &runs);
+    text.push('\n');
     let sweep = deployed::Sweep::new(&base, sampled);
     text += &sweep.table();
     let statement = sweep.statement();

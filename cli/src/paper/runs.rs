@@ -6,7 +6,7 @@ use crate::simulate::csv::CsvSink;
 use indicatif::ProgressBar;
 use plotters::style::RGBColor;
 use rayon::prelude::*;
-use strato_core::{Law, Measurement, Metrics, ObserverKind, Scenario, Simulation, StepError};
+use strato_core::{ControllerConfig, Law, Measurement, Metrics, ObserverKind, Scenario, Simulation, StepError};
 
 /// A run that reached the end.
 #[derive(Debug, Clone, Copy)]
@@ -42,12 +42,17 @@ pub struct Job {
     pub csv: bool,
     /// Keep decimated samples for figures 4-17.
     pub trace: bool,
+    /// Gains other than the base scenario's (the "Tuned" section's runs).
+    pub controller: Option<ControllerConfig>,
 }
 
 impl Job {
     /// The run's scenario.
     pub fn scenario(&self, base: &Scenario) -> Scenario {
         let mut sc = *base;
+        if let Some(c) = self.controller {
+            sc.controller = c;
+        }
         sc.controller.law = self.law;
         sc.measurement = self.measurement;
         sc.controller.observer = self.observer;
