@@ -10,6 +10,7 @@ pub mod figures;
 pub mod real_sensors;
 pub mod report;
 pub mod runs;
+pub mod station_keeping;
 pub mod table;
 pub mod tuned;
 
@@ -108,6 +109,8 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     let mut results = run_all(&base, &jobs, Some((&opts.out, opts.csv_interval)), &bar)?;
     bar.set_prefix("strato paper: with real sensors");
     let sensors = real_sensors::run(&base);
+    bar.set_prefix("strato paper: station keeping");
+    let station = station_keeping::StationKeeping::run()?;
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
@@ -143,6 +146,7 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     text += &sweep.table();
     let statement = sweep.statement();
     text += &format!("\n{}\n", statement.join("\n"));
+    text += &format!("\n{}", station.table());
     text += &format!("\n{}", sensors.table());
 
     let traces: Vec<Trace> = continuous.iter_mut().filter_map(|r| r.trace.take()).collect();
@@ -153,6 +157,9 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     sweep.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
     figs.push((file.to_string(), caption.to_string()));
     let deployed_file = file;
+    let (file, caption) = station_keeping::FIGURE;
+    station.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
+    figs.push((file.to_string(), caption.to_string()));
     let (file, caption) = real_sensors::FIGURE;
     sensors.figure(&opts.out.join(file)).map_err(|e| format!("{file}: {e}"))?;
     figs.push((file.to_string(), caption.to_string()));
@@ -162,7 +169,7 @@ pub fn run(opts: &PaperOptions) -> Result<String, String> {
     let csvs = jobs.iter().filter(|j| j.csv).count();
     text += &format!(
         "\n{} runs in {elapsed:.1} s on {} threads. Wrote {csvs} CSVs, {} figures and {} into {}\n",
-        jobs.len() as u64 + sensors.runs(),
+        jobs.len() as u64 + sensors.runs() + station.runs(),
         rayon::current_num_threads(),
         figs.len(),
         report_path.file_name().and_then(|f| f.to_str()).unwrap_or("report.html"),
