@@ -62,3 +62,18 @@ pub fn finish(command: &str, r: Result<(), Failure>) -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one mapping every command's result goes through: a refusal is 2, a failure 1 (the
+    /// statuses scripts and the Dask client test).
+    #[test]
+    fn refusals_exit_2_and_failures_1() {
+        assert_eq!(refused::<()>(Err("bad")).unwrap_err(), Failure::Refused("bad".into()));
+        assert_eq!(Failure::Refused("x".into()).status(), 2);
+        assert_eq!(failed::<()>(Err("io")).unwrap_err().status(), 1);
+        assert_eq!(refused(Ok::<u8, String>(3)), Ok(3));
+    }
+}

@@ -178,6 +178,24 @@ mod tests {
         }
     }
 
+    /// The ranking line says what the IAE values say, and no ranking when a tuned run was
+    /// refused: the section must not claim a result it did not measure.
+    #[test]
+    fn the_ranking_line_follows_the_iae_values() {
+        let base = Scenario { duration: 1.0, ..Scenario::default() };
+        let m = strato_core::Simulation::new(&base).unwrap().run(|_| {}).unwrap();
+        let with = |iae: f64| Metrics { iae_pos: iae, ..m };
+        let gains = shipped().unwrap();
+        let line = |n: &Result<Metrics, String>, b: &Result<Metrics, String>| {
+            let t = section(&base, &gains, &Runs { paper: (&m, &m), tuned: (b, n) });
+            t.lines().last().unwrap().to_string()
+        };
+        assert!(line(&Ok(with(1.0)), &Ok(with(2.0))).contains(") holds after tuning"));
+        assert!(line(&Ok(with(2.0)), &Ok(with(1.0))).contains("does not hold after tuning"));
+        assert!(line(&Ok(with(1.0)), &Ok(with(1.0))).contains("does not hold"), "a tie is not below");
+        assert!(line(&Err("diverged".into()), &Ok(with(1.0))).contains("cannot be read"));
+    }
+
     #[test]
     fn flags_and_channel_groups_read_as_written() {
         let line = "# Tuned by `strato tune paper.toml --law bsmc --budget 240 --seed 1` (IPOP-CMA-ES)";
