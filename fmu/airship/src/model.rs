@@ -1,12 +1,17 @@
 //! StratoAirship's behaviour: the 6-DOF airship plant as an FMU model (fmu/README.md), for
-//! closed-loop co-simulation with StratoController. Inputs u (applied as given: the controller saturates) and
-//! d (added to the paper disturbance); outputs x1, nu and x2 = R nu. doStep(t, H) is
-//! `Plant::advance(t, state, u, H, max_step)` with the native simulation's divergence bound on
-//! nu; a refused step (singular attitude, non-finite or diverged state) changes nothing.
+//! closed-loop co-simulation with StratoController. Inputs u (applied as given: the controller
+//! saturates), d (added to the paper disturbance) and the external wind (added to the airship's
+//! own wind field, [`crate::wind`]); outputs x1, nu, x2 = R nu and the air data (core's
+//! `Plant::air_data` at the output time). doStep(t, H) is `Plant::advance(t, state, u, H,
+//! max_step)` with the wind input held and the native simulation's divergence bound on nu; a
+//! refused step (singular attitude, non-finite or diverged state) changes nothing.
 use crate::saved::SavedAirship;
 use crate::variables::{self, Role};
+use crate::wind::{slot, WindValues};
 use strato_core::schema::MODEL;
-use strato_core::{ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, Vector6};
+use strato_core::{
+    AirData, Atmosphere, ConfigError, Disturbance, InitialState, ModelParams, Plant, PlantState, Vector6,
+};
 use strato_fmi2::model::{Feedthrough, Model, ModelError};
 use strato_fmi2::variable::{Table, Value};
 
@@ -34,6 +39,8 @@ pub struct AirshipValues {
     pub d: Vector6,
     /// The plant state.
     pub state: PlantState,
+    /// The wind inputs and the wind-field parameters as set.
+    pub wind: WindValues,
 }
 
 impl AirshipModel {
@@ -52,7 +59,26 @@ impl AirshipModel {
             return Err(ConfigError::new("theta0", self.v.initial[4], "|theta0| away from +-90 deg (R2 singular)"));
         }
         let dist = if self.v.paper_disturbance { Disturbance::default() } else { Disturbance::None };
-        Plant::new(self.v.params, dist)
+        // Still air (the defaults) takes core's still-air path: every result as without wind.
+        let mut plant = Plant::new(self.v.params, dist)?
+            .with_environment(&self.v.wind.config()?, Atmosphere::Constant)
+            .map_err(|e| e.in_section("wind"))?;
+        plant.set_external_wind(self.v.wind.input());
+        Ok(plant)
+    }
+
+    /// Air data at `time` from the state: the plant's, or before initialisation one built from
+    /// the values as they stand (an invalid parameter is its error).
+    fn air_data(&self, time: f64) -> Result<AirData, ModelError> {
+        let built;
+        let plant = match &self.plant {
+            Some(p) => p,
+            None => {
+                built = self.build()?;
+                &built
+            }
+        };
+        Ok(plant.air_data(time, &self.v.state)?)
     }
 }
 
@@ -82,11 +108,12 @@ impl Model for AirshipModel {
             u: Vector6::zeros(),
             d: Vector6::zeros(),
             state: init,
+            wind: WindValues::default(),
         };
         Self { v, plant: None }
     }
 
-    fn get(&mut self, role: Role, _time: f64) -> Result<Value, ModelError> {
+    fn get(&mut self, role: Role, time: f64) -> Result<Value, ModelError> {
         Ok(Value::Real(match role {
             Role::U(i) => self.v.u[i],
             Role::D(i) => self.v.d[i],
@@ -97,6 +124,12 @@ impl Model for AirshipModel {
             Role::PaperDisturbance => return Ok(Value::Boolean(self.v.paper_disturbance)),
             Role::Param(i) => (MODEL[i].get)(&self.v.params, 0),
             Role::MaxStep => self.v.max_step,
+            Role::Wind(i) => self.v.wind.input[i],
+            Role::AirData(k) => {
+                let air = self.air_data(time)?;
+                [air.airspeed, air.alpha, air.beta][k]
+            }
+            Role::WindField(k, i) => self.v.wind.field[slot(k, i)],
         }))
     }
 
@@ -112,6 +145,13 @@ impl Model for AirshipModel {
             (Role::PaperDisturbance, Value::Boolean(b)) => self.v.paper_disturbance = b,
             (Role::Param(i), Value::Real(v)) => (MODEL[i].set)(&mut self.v.params, 0, v),
             (Role::MaxStep, Value::Real(v)) => self.v.max_step = v,
+            (Role::Wind(i), Value::Real(v)) => {
+                self.v.wind.input[i] = v;
+                if let Some(p) = &mut self.plant {
+                    p.set_external_wind(self.v.wind.input());
+                }
+            }
+            (Role::WindField(k, i), Value::Real(v)) => self.v.wind.field[slot(k, i)] = v,
             _ => {}
         }
     }
@@ -134,6 +174,9 @@ impl Model for AirshipModel {
     fn do_step(&mut self, t: f64, h: f64) -> Result<Option<String>, ModelError> {
         let plant = self.plant.as_mut().expect("the glue steps only after initialisation");
         plant.extra = self.v.d;
+        plant.set_external_wind(self.v.wind.input());
+        // Moves the turbulence cache to t (no result changes; the cost stays flat in t).
+        plant.sync_wind(t);
         let next = plant.advance(t, &self.v.state, &self.v.u, h, self.v.max_step)?;
         // The bound the native simulation applies, so both refuse the same step.
         next.check_bounds()?;
@@ -150,6 +193,9 @@ impl Model for AirshipModel {
     fn load(s: SavedAirship) -> Result<Self, String> {
         if !s.values.state.is_finite() {
             return Err("non-finite airship state".into());
+        }
+        if !s.values.wind.is_finite() {
+            return Err("non-finite wind value in serialized state".into());
         }
         let mut m = Self { v: s.values, plant: None };
         if s.built {
@@ -169,6 +215,7 @@ impl Feedthrough for AirshipModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use strato_core::schema::WIND as WIND_TABLE;
 
     #[test]
     fn fresh_model_reports_the_table_starts() {
@@ -190,5 +237,57 @@ mod tests {
         m.set(Role::Initial(4), Value::Real(std::f64::consts::FRAC_PI_2));
         let e = m.initialize(0.0).unwrap_err();
         assert!(e.to_string().contains("theta0"), "{e}");
+    }
+
+    fn fly(m: &mut AirshipModel, steps: usize) -> PlantState {
+        m.set(Role::U(0), Value::Real(300.0));
+        m.set(Role::U(5), Value::Real(800.0));
+        m.initialize(0.0).unwrap();
+        for k in 0..steps {
+            m.do_step(k as f64 * 0.01, 0.01).unwrap();
+        }
+        m.v.state
+    }
+
+    #[test]
+    fn still_air_is_the_plant_without_wind_bit_for_bit() {
+        // The wind defaults (no input, core's still-air field) must leave every earlier result as
+        // it was: the FMU's step is core's plant without an environment.
+        let mut m = AirshipModel::new();
+        let end = fly(&mut m, 500);
+        let plant = Plant::new(ModelParams::strato80(), Disturbance::default()).unwrap();
+        let u = Vector6::new(300.0, 0.0, 0.0, 0.0, 0.0, 800.0);
+        let mut x = InitialState::default().state();
+        for k in 0..500 {
+            x = plant.advance(k as f64 * 0.01, &x, &u, 0.01, 1e-3).unwrap();
+        }
+        assert_eq!(end, x);
+    }
+
+    #[test]
+    fn the_wind_input_is_the_same_as_the_field_s_mean() {
+        // The input is added to the field: a uniform input w and a field of mean w fly the same,
+        // bit for bit, and report the same air data; still air reports the body speed.
+        let w = [3.0, -4.0, 0.5];
+        let (mut input, mut field) = (AirshipModel::new(), AirshipModel::new());
+        let mean = WIND_TABLE.iter().position(|p| p.key == "mean").unwrap();
+        for (i, &wi) in w.iter().enumerate() {
+            input.set(Role::Wind(i), Value::Real(wi));
+            field.set(Role::WindField(mean, i), Value::Real(wi));
+        }
+        assert_eq!(fly(&mut input, 300), fly(&mut field, 300));
+        for k in 0..3 {
+            assert_eq!(input.get(Role::AirData(k), 3.0).unwrap(), field.get(Role::AirData(k), 3.0).unwrap());
+        }
+        let mut still = AirshipModel::new();
+        let v = still.v.state.nu;
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        assert_eq!(still.get(Role::AirData(0), 0.0).unwrap(), Value::Real(speed));
+        // An invalid field value is refused at initialisation with its FMU name.
+        let mut bad = AirshipModel::new();
+        let step = WIND_TABLE.iter().position(|p| p.key == "turbulence_step").unwrap();
+        bad.set(Role::WindField(step, 0), Value::Real(0.0));
+        let e = bad.initialize(0.0).unwrap_err().to_string();
+        assert!(e.starts_with("invalid wind.turbulence_step = 0: allowed"), "{e}");
     }
 }

@@ -2,6 +2,7 @@
 //! state and whether the plant was built, as typed structs the one codec of `strato_fmi2::codec`
 //! writes field by field in declaration order (the order is the layout).
 use crate::model::AirshipValues;
+use crate::wind::WindValues;
 use strato_core::{ModelParams, PlantState, Vector6};
 
 /// What an FMU state holds of the airship: every value and whether the plant was built (after
@@ -22,5 +23,6 @@ strato_fmi2::codec_struct!(AirshipValues {
     u: Vector6,
     d: Vector6,
     state: PlantState,
+    wind: WindValues,
 });
 strato_fmi2::codec_struct!(SavedAirship { values: AirshipValues, built: bool });

@@ -1,10 +1,12 @@
 //! The StratoAirship's variables (fmu/README.md and the README's variable tables): what each FMI
 //! variable stands for ([`Role`]) and the table they are listed in, in value-reference order.
-//! The input, output and initial-state groups are written here; the model parameters come from
-//! core's parameter table (`strato_core::schema::MODEL`) through [`strato_fmi2::parameter_rows`].
-use strato_core::schema::MODEL;
-use strato_core::{InitialState, ModelParams, AXES, INPUTS};
-use strato_fmi2::parameter_rows::{push_parameters, Rows};
+//! The input, output and initial-state groups are written here; the model and wind-field
+//! parameters come from core's parameter tables (`strato_core::schema::MODEL`, `WIND`) through
+//! [`strato_fmi2::parameter_rows`]. The wind rows come after every older row, so that the value
+//! references of those stay what they were.
+use strato_core::schema::{MODEL, WIND};
+use strato_core::{InitialState, ModelParams, WindConfig, AXES, INPUTS};
+use strato_fmi2::parameter_rows::{push_parameters, Rows, NED};
 use strato_fmi2::variable::{Causality as C, Channels, Table, Unit, Value, Variability as V};
 
 /// Names of the body velocities nu.
@@ -33,7 +35,20 @@ pub enum Role {
     Param(usize),
     /// Longest RK4 substep.
     MaxStep,
+    /// The external wind input, north, east or down.
+    Wind(usize),
+    /// Air data at the output time: 0 airspeed, 1 angle of attack, 2 sideslip.
+    AirData(usize),
+    /// Channel `.1` of the wind-field parameter `.0` (index into core's `schema::WIND`).
+    WindField(usize, usize),
 }
+
+/// The air-data outputs: name, unit, meaning (core's `AirData`).
+pub const AIR_DATA: [(&str, Unit, &str); 3] = [
+    ("airspeed", Unit::MetrePerSecond, "airspeed |v_r| of the body-frame air-relative velocity v_r = v - R1^T W (W: the wind at the airship, its field plus the wind.* inputs)"),
+    ("alpha", Unit::Radian, "angle of attack atan2(w_r, u_r) of the air-relative velocity (0 at zero airspeed)"),
+    ("beta", Unit::Radian, "sideslip asin(v_r / |v_r|) of the air-relative velocity (0 at zero airspeed)"),
+];
 
 /// The airship's variable table; the start values are what a fresh model reports.
 pub fn table() -> Table<Role> {
@@ -83,6 +98,30 @@ pub fn table() -> Table<Role> {
         "longest RK4 substep within one communication step",
         "> 0",
         Role::MaxStep,
+    );
+    for (i, direction) in NED.iter().enumerate() {
+        t.push(
+            format!("wind.{direction}"),
+            C::Input,
+            V::Continuous,
+            Unit::MetrePerSecond,
+            Value::Real(0.0),
+            format!(
+                "external wind, {direction} (NED, where the air moves to), added to the airship's own wind field \
+                 (the wind.* parameters) and held over the step"
+            ),
+            "",
+            Role::Wind(i),
+        );
+    }
+    for (k, (name, unit, what)) in AIR_DATA.iter().enumerate() {
+        t.push(*name, C::Output, V::Continuous, *unit, Value::Real(0.0), *what, "", Role::AirData(k));
+    }
+    push_parameters(
+        &mut t,
+        &WIND,
+        &WindConfig::default(),
+        Rows { prefix: "wind.", what: "the airship's wind field", role: &|k, i| Role::WindField(k, i) },
     );
     t
 }
