@@ -33,9 +33,9 @@
  *     and write nothing. strato_*_config_size() give the library's sizes.
  *   - A config struct's fields change only together with its size (padding added if need be)
  *     and its layout version, so a program and a library built from headers of different
- *     versions refuse each other instead of reading garbage. Version 3 of strato_controller_config
- *     (this header) added `measurement_noise`, `disturbance_rate` and `error_source`; version 2
- *     had added `size`, `observer` and `omega_o`. Version 3 of strato_airship_config (this
+ *     versions refuse each other instead of reading garbage. Version 4 of strato_controller_config
+ *     (this header) added `hold` and `route`; version 3 had added `measurement_noise`,
+ *     `disturbance_rate` and `error_source`; version 2 `size`, `observer` and `omega_o`. Version 3 of strato_airship_config (this
  *     header) added `atmosphere` and `wind`; version 2 had added `size`.
  *   - Storage for strato_*_init is checked by its size argument: a STRATO_*_STORAGE_SIZE from
  *     another header that is too small for this library is refused with
@@ -141,13 +141,13 @@
 #define STRATO_CONTROLLER_STORAGE_WORDS (STRATO_CONTROLLER_STORAGE_SIZE / 8)
 
 /**
- * Major version of the layout of `strato_controller_config`. Version 3 (this header) added
- * `measurement_noise` and `disturbance_rate` after `omega_o`, and `error_source` after
- * `switching`; version 2 had added the leading
- * `size` field, `observer` and `omega_o`. Configs of versions 1 and 2 are refused
- * (`STRATO_STATUS_VERSION_MISMATCH`).
+ * Major version of the layout of `strato_controller_config`. Version 4 (this header) added
+ * `hold` and `route` after `helix` (the references STRATO_REFERENCE_HOLD and _ROUTE);
+ * version 3 had added `measurement_noise` and `disturbance_rate` after `omega_o`, and
+ * `error_source` after `switching`; version 2 the leading `size` field, `observer` and
+ * `omega_o`. Configs of versions 1 to 3 are refused (`STRATO_STATUS_VERSION_MISMATCH`).
  */
-#define STRATO_CONTROLLER_CONFIG_VERSION 3
+#define STRATO_CONTROLLER_CONFIG_VERSION 4
 
 /**
  * `law`: the paper's BNFTSMC with anti-windup (the default).
@@ -206,6 +206,21 @@
  * `reference_source`: points given with `strato_controller_set_reference`.
  */
 #define STRATO_REFERENCE_EXTERNAL 2
+
+/**
+ * `reference_source`: station keeping at `hold.point`, heading `hold.heading`, level.
+ */
+#define STRATO_REFERENCE_HOLD 3
+
+/**
+ * `reference_source`: the waypoint route in `route` (docs/scenario.md, "Reference: route").
+ */
+#define STRATO_REFERENCE_ROUTE 4
+
+/**
+ * The most waypoints of a `strato_route` (core's `MAX_WAYPOINTS`).
+ */
+#define STRATO_MAX_WAYPOINTS 8
 
 /**
  * Bytes of caller storage that hold one accumulator on every supported target
@@ -600,9 +615,51 @@ typedef struct strato_helix {
 } strato_helix;
 
 /**
+ * Station keeping: x1_d = (point, 0, 0, heading), at rest.
+ */
+typedef struct strato_hold {
+    /**
+     * Hold: the point (north, east, down) [m]. Allowed: a finite number. Default: 0, 0, -20000.
+     * NED: down = -altitude.
+     */
+    double point[3];
+    /**
+     * Hold: the heading (or "into_wind": the nose into the steady wind at the point) [rad].
+     * Allowed: a finite number [rad] or "into_wind". Default: 0. In C give the angle: into a
+     * wind blowing to (north, east) is atan2(-east, -north).
+     */
+    double heading;
+} strato_hold;
+
+/**
+ * A waypoint route: straight legs flown at `speed`, joined by velocity blends of `blend_time`,
+ * starting at rest at the first waypoint and holding the last (docs/scenario.md).
+ */
+typedef struct strato_route {
+    /**
+     * The waypoints (north, east, down) [m]; the first `waypoint_count` are used.
+     */
+    double waypoints[STRATO_MAX_WAYPOINTS][3];
+    /**
+     * Route: cruise speed along the legs [m/s]. Allowed: speed > 0 m/s (and finite). Default: 5.
+     */
+    double speed;
+    /**
+     * Route: duration of the velocity blend at each corner [s]. Allowed: blend_time > 0 s (and
+     * finite). Default: 60.
+     */
+    double blend_time;
+    /**
+     * How many waypoints: 2 to STRATO_MAX_WAYPOINTS. Each leg at least speed x blend_time long,
+     * with horizontal extent; no corner sharper than about 150 deg.
+     */
+    uint32_t waypoint_count;
+} strato_route;
+
+/**
  * Everything a controller is built from. Start from `strato_controller_config_default(&cfg,
  * sizeof cfg)` and change what you need; arrays are per channel (x, y, z, phi, theta, psi).
- * Layout version 3 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with versions 1 and 2.
+ * Layout version 4 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with versions 1 to 3.
  */
 typedef struct strato_controller_config {
     /**
@@ -734,13 +791,21 @@ typedef struct strato_controller_config {
      */
     double max_step;
     /**
-     * STRATO_REFERENCE_HELIX or STRATO_REFERENCE_EXTERNAL.
+     * STRATO_REFERENCE_HELIX (1), _EXTERNAL (2), _HOLD (3) or _ROUTE (4).
      */
     int32_t reference_source;
     /**
      * The helix followed when reference_source is STRATO_REFERENCE_HELIX.
      */
     struct strato_helix helix;
+    /**
+     * The point held when reference_source is STRATO_REFERENCE_HOLD.
+     */
+    struct strato_hold hold;
+    /**
+     * The route flown when reference_source is STRATO_REFERENCE_ROUTE.
+     */
+    struct strato_route route;
     /**
      * The controller's nominal model of the airship.
      */

@@ -6,15 +6,16 @@ use crate::boundary::{boundary, write_config, SizedConfig};
 use crate::mirror::{self, mirror};
 use crate::model::strato_model_params;
 use crate::status::strato_status;
+use strato_core::reference::{Hold, Route, MAX_WAYPOINTS};
 use strato_core::schema;
-use strato_core::{ConfigError, ControllerConfig, Helix, ReferenceSource, SampledReference};
+use strato_core::{ConfigError, ControllerConfig, Helix, ReferenceSource};
 
-/// Major version of the layout of `strato_controller_config`. Version 3 (this header) added
-/// `measurement_noise` and `disturbance_rate` after `omega_o`, and `error_source` after
-/// `switching`; version 2 had added the leading
-/// `size` field, `observer` and `omega_o`. Configs of versions 1 and 2 are refused
-/// (`STRATO_STATUS_VERSION_MISMATCH`).
-pub const STRATO_CONTROLLER_CONFIG_VERSION: u32 = 3;
+/// Major version of the layout of `strato_controller_config`. Version 4 (this header) added
+/// `hold` and `route` after `helix` (the references STRATO_REFERENCE_HOLD and _ROUTE);
+/// version 3 had added `measurement_noise` and `disturbance_rate` after `omega_o`, and
+/// `error_source` after `switching`; version 2 the leading `size` field, `observer` and
+/// `omega_o`. Configs of versions 1 to 3 are refused (`STRATO_STATUS_VERSION_MISMATCH`).
+pub const STRATO_CONTROLLER_CONFIG_VERSION: u32 = 4;
 
 /// `law`: the paper's BNFTSMC with anti-windup (the default).
 pub const STRATO_LAW_BNFTSMC: i32 = 1;
@@ -41,6 +42,12 @@ pub const STRATO_ERROR_SOURCE_ESTIMATE: i32 = 2;
 pub const STRATO_REFERENCE_HELIX: i32 = 1;
 /// `reference_source`: points given with `strato_controller_set_reference`.
 pub const STRATO_REFERENCE_EXTERNAL: i32 = 2;
+/// `reference_source`: station keeping at `hold.point`, heading `hold.heading`, level.
+pub const STRATO_REFERENCE_HOLD: i32 = 3;
+/// `reference_source`: the waypoint route in `route` (docs/scenario.md, "Reference: route").
+pub const STRATO_REFERENCE_ROUTE: i32 = 4;
+/// The most waypoints of a `strato_route` (core's `MAX_WAYPOINTS`).
+pub const STRATO_MAX_WAYPOINTS: usize = 8;
 
 /// The paper's helix: x_d = R sin(wt), y_d = R cos(wt), z_d = -c t - altitude, psi_d = -w t.
 #[allow(non_camel_case_types)]
@@ -57,9 +64,41 @@ pub struct strato_helix {
     pub altitude: f64,
 }
 
+/// Station keeping: x1_d = (point, 0, 0, heading), at rest.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct strato_hold {
+    /// Hold: the point (north, east, down) [m]. Allowed: a finite number. Default: 0, 0, -20000.
+    /// NED: down = -altitude.
+    pub point: [f64; 3],
+    /// Hold: the heading (or "into_wind": the nose into the steady wind at the point) [rad].
+    /// Allowed: a finite number [rad] or "into_wind". Default: 0. In C give the angle: into a
+    /// wind blowing to (north, east) is atan2(-east, -north).
+    pub heading: f64,
+}
+
+/// A waypoint route: straight legs flown at `speed`, joined by velocity blends of `blend_time`,
+/// starting at rest at the first waypoint and holding the last (docs/scenario.md).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct strato_route {
+    /// The waypoints (north, east, down) [m]; the first `waypoint_count` are used.
+    pub waypoints: [[f64; 3]; STRATO_MAX_WAYPOINTS],
+    /// Route: cruise speed along the legs [m/s]. Allowed: speed > 0 m/s (and finite). Default: 5.
+    pub speed: f64,
+    /// Route: duration of the velocity blend at each corner [s]. Allowed: blend_time > 0 s (and
+    /// finite). Default: 60.
+    pub blend_time: f64,
+    /// How many waypoints: 2 to STRATO_MAX_WAYPOINTS. Each leg at least speed x blend_time long,
+    /// with horizontal extent; no corner sharper than about 150 deg.
+    pub waypoint_count: u32,
+}
+
 /// Everything a controller is built from. Start from `strato_controller_config_default(&cfg,
 /// sizeof cfg)` and change what you need; arrays are per channel (x, y, z, phi, theta, psi).
-/// Layout version 3 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with versions 1 and 2.
+/// Layout version 4 (`STRATO_CONTROLLER_CONFIG_VERSION`): not compatible with versions 1 to 3.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -140,10 +179,14 @@ pub struct strato_controller_config {
     /// Longest RK4 substep of the controller state within one sample [s]. Allowed: max_step > 0.
     /// Default: 0.001.
     pub max_step: f64,
-    /// STRATO_REFERENCE_HELIX or STRATO_REFERENCE_EXTERNAL.
+    /// STRATO_REFERENCE_HELIX (1), _EXTERNAL (2), _HOLD (3) or _ROUTE (4).
     pub reference_source: i32,
     /// The helix followed when reference_source is STRATO_REFERENCE_HELIX.
     pub helix: strato_helix,
+    /// The point held when reference_source is STRATO_REFERENCE_HOLD.
+    pub hold: strato_hold,
+    /// The route flown when reference_source is STRATO_REFERENCE_ROUTE.
+    pub route: strato_route,
     /// The controller's nominal model of the airship.
     pub nominal: strato_model_params,
     /// Initial observer velocity x2_hat, per channel [m/s, m/s, m/s, rad/s, rad/s, rad/s]. Allowed:
@@ -200,6 +243,21 @@ impl From<Helix> for strato_helix {
     }
 }
 
+impl From<Hold> for strato_hold {
+    fn from(Hold { point, heading }: Hold) -> Self {
+        Self { point, heading }
+    }
+}
+
+impl From<Route> for strato_route {
+    fn from(r: Route) -> Self {
+        let mut out = Self { speed: r.speed(), blend_time: r.blend_time(), ..Self::default() };
+        out.waypoints[..r.waypoints().len()].copy_from_slice(r.waypoints());
+        out.waypoint_count = r.waypoints().len() as u32;
+        out
+    }
+}
+
 impl strato_controller_config {
     /// The spec's defaults (docs/control.md; paper Table 1) with the discrete observer, following
     /// the paper's helix at 1 kHz.
@@ -210,6 +268,8 @@ impl strato_controller_config {
             sample_time: DEFAULT_SAMPLE_TIME,
             reference_source: STRATO_REFERENCE_HELIX,
             helix: Helix::default().into(),
+            hold: Hold::default().into(),
+            route: Route::default().into(),
             nominal: c.nominal.into(),
             ..Self::default()
         };
@@ -226,29 +286,33 @@ impl strato_controller_config {
         if !(self.sample_time > 0.0 && self.sample_time.is_finite()) {
             return Err(ConfigError::new("sample_time", self.sample_time, "sample_time > 0 and finite"));
         }
-        let reference = match self.reference_source {
-            STRATO_REFERENCE_HELIX => {
+        // The codes and their allowed-values text are core's (ReferenceKind).
+        let reference = match ReferenceSource::from_code(self.reference_source)? {
+            ReferenceSource::Helix(_) => {
                 let strato_helix { radius, omega, climb_rate, altitude } = self.helix;
                 let helix = Helix { radius, omega, climb_rate, altitude };
-                for (name, v) in
-                    [("radius", radius), ("omega", omega), ("climb_rate", climb_rate), ("altitude", altitude)]
-                {
-                    if !v.is_finite() {
-                        return Err(ConfigError::new(name, v, "a finite number").in_section("helix"));
-                    }
-                }
+                helix.validate().map_err(|e| e.in_section("helix"))?;
                 ReferenceSource::Helix(helix)
             }
-            STRATO_REFERENCE_EXTERNAL => ReferenceSource::External(SampledReference::default()),
-            other => return Err(ConfigError::new("reference_source", other as f64, REFERENCE_SOURCE_ALLOWED)),
+            ReferenceSource::Hold(_) => {
+                ReferenceSource::Hold(Hold::new(self.hold.point, self.hold.heading).map_err(|e| e.in_section("hold"))?)
+            }
+            ReferenceSource::Route(_) => {
+                let r = &self.route;
+                let n = r.waypoint_count as usize;
+                if !(2..=MAX_WAYPOINTS).contains(&n) {
+                    return Err(ConfigError::new("waypoint_count", n as f64, "2 to STRATO_MAX_WAYPOINTS (8)")
+                        .in_section("route"));
+                }
+                ReferenceSource::Route(
+                    Route::new(&r.waypoints[..n], r.speed, r.blend_time).map_err(|e| e.in_section("route"))?,
+                )
+            }
+            external => external,
         };
         Ok((config, reference, self.sample_time))
     }
 }
-
-/// The allowed values of `reference_source`, in the words of core's `schema::REFERENCE_SOURCE_CODES`
-/// (a test compares them).
-pub(crate) const REFERENCE_SOURCE_ALLOWED: &str = "1 (helix) or 2 (external)";
 
 /// Fills `out` with the spec's defaults: BNFTSMC, the discrete observer with omega_o = 20 rad/s
 /// on every channel, paper gains and limits, the strato80 nominal model, the paper's helix,
@@ -281,7 +345,40 @@ pub extern "C" fn strato_controller_config_size() -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use strato_core::reference::ReferenceKind;
     use strato_core::ObserverKind;
+
+    #[test]
+    fn hold_and_route_reach_core() {
+        // The C fields build exactly core's hold and route, their defaults are core's, and a
+        // bad one is refused in its section with core's words.
+        assert_eq!(STRATO_MAX_WAYPOINTS, MAX_WAYPOINTS);
+        assert_eq!((STRATO_REFERENCE_HOLD, STRATO_REFERENCE_ROUTE), (3, 4));
+        assert_eq!(ReferenceKind::from_code(STRATO_REFERENCE_HOLD).unwrap(), ReferenceKind::Hold);
+        assert_eq!(ReferenceKind::from_code(STRATO_REFERENCE_ROUTE).unwrap(), ReferenceKind::Route);
+        let mut c = strato_controller_config::spec_default();
+        c.reference_source = STRATO_REFERENCE_HOLD;
+        c.hold = strato_hold { point: [10.0, -5.0, -20_000.0], heading: 0.5 };
+        assert_eq!(c.validated().unwrap().1, ReferenceSource::Hold(Hold::new([10.0, -5.0, -20_000.0], 0.5).unwrap()));
+        c.hold.point[2] = f64::NAN;
+        let e = c.validated().unwrap_err();
+        assert_eq!((e.section, e.field, e.index), (Some("hold"), "point", Some(2)));
+        let mut c = strato_controller_config::spec_default();
+        c.reference_source = STRATO_REFERENCE_ROUTE;
+        assert_eq!(c.validated().unwrap().1, ReferenceSource::Route(Route::default()));
+        let pts = [[0.0, 0.0, -20_000.0], [2_000.0, 0.0, -20_000.0], [2_000.0, 2_000.0, -20_000.0]];
+        c.route.waypoints[..3].copy_from_slice(&pts);
+        c.route.waypoint_count = 3;
+        c.route.speed = 8.0;
+        assert_eq!(c.validated().unwrap().1, ReferenceSource::Route(Route::new(&pts, 8.0, 60.0).unwrap()));
+        c.route.waypoint_count = 9;
+        let e = c.validated().unwrap_err();
+        assert_eq!((e.section, e.field, e.value), (Some("route"), "waypoint_count", 9.0));
+        c.route.waypoint_count = 3;
+        c.route.blend_time = 1_000.0;
+        let e = c.validated().unwrap_err();
+        assert_eq!((e.section, e.field, e.index), (Some("route"), "waypoints", Some(1)), "a leg shorter than 8 km");
+    }
 
     #[test]
     fn every_setting_round_trips() {
@@ -332,12 +429,13 @@ mod tests {
         let mut c = strato_controller_config::spec_default();
         c.switching = 0;
         assert_eq!(c.validated().unwrap_err().field, "switching");
-        let mut c = strato_controller_config::spec_default();
-        c.reference_source = 3;
-        assert_eq!(c.validated().unwrap_err().field, "reference_source");
-        // The words of the reference codes are core's table's.
-        let words: Vec<String> = schema::REFERENCE_SOURCE_CODES.iter().map(|(c, n)| format!("{c} ({n})")).collect();
-        assert_eq!(REFERENCE_SOURCE_ALLOWED, words.join(" or "));
+        for code in [0, 5] {
+            // Unknown codes and the table (a scenario file's) are refused in core's words.
+            let mut c = strato_controller_config::spec_default();
+            c.reference_source = code;
+            let e = c.validated().unwrap_err();
+            assert_eq!((e.field, e.value, e.allowed), ("reference_source", code as f64, ReferenceKind::ALLOWED));
+        }
         let mut c = strato_controller_config::spec_default();
         c.sample_time = 0.0;
         assert_eq!(c.validated().unwrap_err().field, "sample_time");

@@ -105,7 +105,7 @@ fn config_comments_are_the_parameter_table() {
         schema::controller_parameters(),
         &ControllerConfig::default(),
         "",
-        &["size", "sample_time", "reference_source", "helix", "nominal"],
+        &["size", "sample_time", "reference_source", "helix", "hold", "route", "nominal"],
         print,
     );
     assert_eq!(n, schema::CONTROLLER.len() + schema::CONTROLLER_INITIAL.len());
@@ -133,6 +133,19 @@ fn config_comments_are_the_parameter_table() {
         print,
     );
     assert_eq!(a, 1);
+    // strato_hold and strato_route: the [reference] table's hold and route keys.
+    let reference = |keys: &'static [&'static str]| schema::REFERENCE.iter().filter(move |p| keys.contains(&p.key));
+    let defaults = strato_core::reference::ReferenceConfig::default();
+    let h = check("strato_hold", reference(&["point", "heading"]), &defaults, "", &[], print);
+    let r = check(
+        "strato_route",
+        reference(&["speed", "blend_time"]),
+        &defaults,
+        "",
+        &["waypoints", "waypoint_count"],
+        print,
+    );
+    assert_eq!((h, r), (2, 2));
 }
 
 #[test]
@@ -150,7 +163,15 @@ fn code_macros_are_the_table_codes() {
             "error_source",
             &[(STRATO_ERROR_SOURCE_MEASUREMENT, "measurement"), (STRATO_ERROR_SOURCE_ESTIMATE, "estimate")],
         ),
-        ("reference", &[(STRATO_REFERENCE_HELIX, "helix"), (STRATO_REFERENCE_EXTERNAL, "external")]),
+        (
+            "reference",
+            &[
+                (STRATO_REFERENCE_HELIX, "helix"),
+                (STRATO_REFERENCE_EXTERNAL, "external"),
+                (STRATO_REFERENCE_HOLD, "hold"),
+                (STRATO_REFERENCE_ROUTE, "route"),
+            ],
+        ),
     ];
     assert_eq!(
         [(STRATO_ATMOSPHERE_CONSTANT, "constant"), (STRATO_ATMOSPHERE_ISA, "isa")].as_slice(),
@@ -159,7 +180,7 @@ fn code_macros_are_the_table_codes() {
     );
     for (key, codes) in c_codes {
         let table = match key {
-            "reference" => schema::REFERENCE_SOURCE_CODES,
+            "reference" => strato_core::ReferenceKind::PARAMETRIC,
             _ => match schema::find(&schema::CONTROLLER, key).unwrap().kind {
                 Kind::Code(codes) => codes,
                 Kind::Real => panic!("{key} is not a code"),

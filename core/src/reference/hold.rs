@@ -85,8 +85,7 @@ impl HeadingSetting {
                     return Err(ConfigError::new(
                         "heading",
                         libm::hypot(n, e),
-                        "\"into_wind\" only with a horizontal mean wind at the point ([wind] mean or \
-                         profile); otherwise a number [rad]",
+                        "\"into_wind\" only with a horizontal mean wind at the point; else a number [rad]",
                     ));
                 }
                 Ok(libm::atan2(-e, -n))

@@ -152,8 +152,7 @@ impl Route {
                     "waypoints",
                     k,
                     closest,
-                    "a corner the blend turns without slowing the horizontal velocity [m/s] below a quarter of \
-                     the legs' (a turn of at most about 150 deg)",
+                    "a corner of at most about 150 deg (the blend keeps a quarter of the legs' horizontal speed)",
                 ));
             }
         }
