@@ -30,6 +30,8 @@ const runToEnd = (sim) => {
 };
 const positionError = (m) => Math.hypot(m.final_error[0], m.final_error[1], m.final_error[2]);
 const COLS = columns();
+/** Values per sample in a batch: core's Sample::COLUMNS. */
+const W = COLS.length;
 
 // 148 KB before issue 17; with its core (sensors, the Kalman gains) and these bindings
 // (Controller, observerReport and the poles it links) 163 KB; with core's wind 175 KB
@@ -68,10 +70,12 @@ test('package.json points at the built module and its TypeScript types', () => {
     assert.ok(dts.includes(s), `types lack ${s}`);
 });
 
-test('the batch has the 79 columns of core, named by columns()', () => {
-  assert.equal(COLS.length, 79);
+test('the batch has the 83 columns of core, named by columns()', () => {
+  assert.equal(COLS.length, 83);
   assert.deepEqual(COLS.slice(0, 4), ['t', 'x', 'y', 'z']);
   assert.ok(COLS.includes('Dhat_psi') && COLS.includes('u_Mz'));
+  // The wind at the airship and the airspeed, the last four (strato simulate --csv's).
+  assert.deepEqual(COLS.slice(-4), ['wind_north', 'wind_east', 'wind_down', 'airspeed']);
 });
 
 for (const law of ['bnftsmc', 'bsmc']) {
@@ -141,7 +145,7 @@ test("BNFTSMC at 5 Hz diverges: the run ends with core's reason (as the CLI, whi
   const batch = sim.run(1000);
   const taken = sim.stepIndex;
   assert.ok(taken > 0 && taken < sim.totalSteps && !sim.finished, `refused at step ${taken}`);
-  assert.equal(batch.length, taken * 79, 'the samples before the refused step');
+  assert.equal(batch.length, taken * W, 'the samples before the refused step');
   assert.ok(batch.every(Number.isFinite), 'no NaN reaches a sample');
   let reason;
   assert.throws(
@@ -161,24 +165,24 @@ test("BNFTSMC at 5 Hz diverges: the run ends with core's reason (as the CLI, whi
   sim.free();
 });
 
-test('run(n) returns n samples of 79 values with time accumulated by dt', () => {
+test('run(n) returns n samples of 83 values with time accumulated by dt', () => {
   const sim = new Simulation(JSON.stringify({ duration: 1 }));
   const b = sim.run(10);
   assert.ok(b instanceof Float64Array);
-  assert.equal(b.length, 10 * 79);
+  assert.equal(b.length, 10 * W);
   let t = 0;
   for (let k = 0; k < 10; k++) {
-    assert.equal(b[k * 79], t, `t at sample ${k}`);
+    assert.equal(b[k * W], t, `t at sample ${k}`);
     t += 1e-3;
   }
   // Initial state of the scenario, reference and error are consistent within each row.
-  const at = (k, name) => b[k * 79 + COLS.indexOf(name)];
+  const at = (k, name) => b[k * W + COLS.indexOf(name)];
   assert.deepEqual([at(0, 'x'), at(0, 'y'), at(0, 'z')], [-40, 460, -19960]);
   assert.equal(at(3, 'e_x'), at(3, 'x') - at(3, 'x_d'));
   // Decimated batches keep every k-th sample counted from t = 0; the run ends at the duration.
   const d = sim.run(100000, 100);
-  assert.equal(d.length, 9 * 79, 'steps 10..999 keep 100, 200, ..., 900 and stop at the end');
-  assert.ok(Math.abs(d[0] - 0.1) < 1e-12 && Math.abs(d[8 * 79] - 0.9) < 1e-12);
+  assert.equal(d.length, 9 * W, 'steps 10..999 keep 100, 200, ..., 900 and stop at the end');
+  assert.ok(Math.abs(d[0] - 0.1) < 1e-12 && Math.abs(d[8 * W] - 0.9) < 1e-12);
   // 10 + 990 = 1000 steps: finished, further batches are empty.
   assert.ok(sim.finished);
   assert.equal(sim.run(10).length, 0);
@@ -343,7 +347,9 @@ test("referencePath samples core's helix over the duration", () => {
 });
 
 // The parameter tables of core (strato_core::schema), through the binding.
-const PARAMS = parameters();
+const LISTED = parameters();
+/** The controller and model entries (the wind's have tests of their own, below). */
+const PARAMS = LISTED.filter((p) => p.section !== 'wind');
 const channelName = (p, i) => (p.channels === 1 ? p.key : `${p.key}[${i + 1}]`);
 /** The value of a parameter as core's serde writes it in the scenario (codes by name). */
 const inScenario = (sim, p) => sim.scenario()[p.section][p.key];
@@ -359,7 +365,7 @@ test("parameters() lists every key of the scenario's controller and model sectio
       .sort();
     assert.deepEqual(listed, Object.keys(s[section]).sort(), section);
   }
-  assert.equal(new Set(PARAMS.map((p) => p.key)).size, PARAMS.length, 'a key names one entry');
+  assert.equal(new Set(LISTED.map((p) => p.key)).size, LISTED.length, 'a key names one entry');
   for (const p of PARAMS) {
     assert.ok([1, 6].includes(p.channels), p.key);
     assert.equal(p.units.length, p.channels, p.key);
@@ -449,7 +455,8 @@ test("an unknown key is refused naming it; bad values are refused in core's word
     assert.throws(fn, (e) => e instanceof Error && e.message === want, want);
     assert.deepEqual(before(), state, `${want}: nothing changed`);
   };
-  const unknown = /^unknown parameter `kk`, expected one of `law`, `observer`, .*`omega_o`.*`Cnr`$/;
+  const unknown =
+    /^unknown parameter `kk`, expected one of `law`, `observer`, .*`omega_o`.*`Cnr`, `mean`.*`speed`, `direction`$/;
   assert.throws(
     () => sim.setParameter('kk', 1),
     (e) => unknown.test(e.message),
@@ -510,6 +517,94 @@ test("an unknown key is refused naming it; bad values are refused in core's word
   refused(() => sim.setParameter('h', 5), 'invalid controller.h = 5: allowed h > l');
   sim.advance(1e9);
   assert.ok(sim.finished, 'still runs after every refusal');
+});
+
+// Issue 20: the wind, by key through core's wind table (the page's wind control).
+const WIND = LISTED.filter((p) => p.section === 'wind');
+
+test("parameters() lists every key of the scenario's wind table, and the mean wind's speed and direction", () => {
+  // The scenario object is core's serde (a calm wind is not written: give it a mean).
+  const s = new Simulation({ wind: { mean: [1, 0, 0] } }).scenario();
+  assert.deepEqual(
+    WIND.filter((p) => !p.derived)
+      .map((p) => p.key)
+      .sort(),
+    Object.keys(s.wind).sort(),
+  );
+  assert.deepEqual(
+    WIND.filter((p) => p.derived).map((p) => [p.key, p.units[0]]),
+    [
+      ['speed', 'm/s'],
+      ['direction', 'rad'],
+    ],
+  );
+  for (const p of WIND) {
+    assert.ok([1, 3].includes(p.channels) && p.units.length === p.channels, p.key);
+    assert.ok(p.description.length > 0 && p.allowed.length > 0 && p.kind === 'real', p.key);
+  }
+});
+
+test('the wind set by key (speed, direction, turbulence) is the scenario wind: same samples, same metrics', () => {
+  // direction 0 (north): the mean is exactly [10, 0, 0], the CLI's wind-10.toml.
+  const byKey = new Simulation({ measurement: 'sampled', dt: 0.01, duration: 60 });
+  byKey.setParameter('speed', 10);
+  byKey.setParameter('direction', 0);
+  assert.deepEqual(byKey.scenario().wind.mean, [10, 0, 0]);
+  assert.equal(byKey.turbulenceSigma, 0);
+  const b = byKey.run(1e9);
+  const at = (k, name) => b[k * W + COLS.indexOf(name)];
+  for (const k of [0, 1000, 5999]) {
+    // No field but the mean: the wind at the airship is the mean, exactly.
+    assert.deepEqual(
+      ['wind_north', 'wind_east', 'wind_down'].map((c) => at(k, c)),
+      [10, 0, 0],
+      `sample ${k}`,
+    );
+    assert.ok(at(k, 'airspeed') > 0);
+  }
+  for (const law of ['bnftsmc', 'bsmc']) {
+    const sim = new Simulation({ measurement: 'sampled', dt: 0.01, duration: 60, controller: { law } });
+    sim.setParameter('speed', 10);
+    runToEnd(sim);
+    assert.deepEqual(sim.metrics(), cli(law, 'wind-10'), `${law}: bit for bit`);
+    sim.setParameter('turbulence_probability', 1e-4);
+    // MIL-F-8785C's figure at 20 km, 1e-4: 4.8 ft/s (linear between 65 000 and 75 000 ft).
+    assert.ok(Math.abs(sim.turbulenceSigma - 1.46) < 0.01, `sigma ${sim.turbulenceSigma}`);
+    runToEnd(sim);
+    assert.deepEqual(sim.metrics(), cli(law, 'wind-10-turbulent'), `${law} in turbulence: bit for bit`);
+    assert.notDeepEqual(sim.metrics(), cli(law, 'wind-10'), 'the turbulence changes the run');
+    sim.free();
+  }
+  // Blowing east (pi/2 from north, clockwise): the mean's east component.
+  byKey.setParameter('direction', Math.PI / 2);
+  const [n, e, d] = byKey.scenario().wind.mean;
+  assert.ok(Math.abs(n) < 1e-12 && e === 10 && d === 0, `${[n, e, d]}`);
+  byKey.free();
+});
+
+test("a bad wind value is refused in core's words at its key, and nothing changes", () => {
+  const sim = new Simulation({ duration: 1 });
+  sim.advance(5);
+  const state = () => [sim.stepIndex, JSON.stringify(sim.scenario())];
+  const before = state();
+  const refused = (fn, want) => {
+    assert.throws(fn, (e) => e instanceof Error && e.message.startsWith(want), want);
+    assert.deepEqual(state(), before, `${want}: nothing changed`);
+  };
+  refused(() => sim.setParameter('speed', -1), 'invalid wind.speed = -1: allowed >= 0 and finite');
+  refused(() => sim.setParameter('speed', NaN), 'invalid wind.speed = NaN: allowed >= 0 and finite');
+  refused(() => sim.setParameter('direction', 'east'), 'invalid wind.direction: expected a number');
+  refused(
+    () => sim.setParameter('turbulence_probability', 0.5),
+    'invalid wind.turbulence_probability = 0.5: allowed 0 or one of 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6',
+  );
+  refused(() => sim.setParameter('seed', 1.5), 'invalid wind.seed = 1.5: allowed a whole number 0 <= seed < 2^53');
+  refused(() => sim.setParameter('mean', [1, 2]), 'invalid wind.mean: expected one number or 3, got 2');
+  // Turbulence in still air is crossed at no airspeed: core refuses it (the page shows this).
+  refused(
+    () => sim.setParameter('turbulence_probability', 1e-4),
+    'invalid wind.turbulence_airspeed = 0: allowed > 0 m/s',
+  );
 });
 
 // Issue 17: real sensors. The datasheet std of core's sensor classes (docs/scenario.md, "Sensors").
@@ -655,10 +750,10 @@ test('Controller: a JS loop stepping with the freshness mask reproduces the 10 H
   const yCols = ['x', 'y', 'z', 'phi', 'theta', 'psi'].map(col);
   const uCols = ['u_Fx', 'u_Fy', 'u_Fz', 'u_Mx', 'u_My', 'u_Mz'].map(col);
   const held = new Float64Array(6);
-  const rows = batch.length / 79;
+  const rows = batch.length / W;
   assert.equal(rows, 3000);
   for (let k = 0; k < rows; k++) {
-    const row = batch.subarray(k * 79, (k + 1) * 79);
+    const row = batch.subarray(k * W, (k + 1) * W);
     const fix = k % 10 === 0;
     for (let i = 0; i < 6; i++) if (fix || i >= 3) held[i] = row[yCols[i]];
     const u = c.stepFresh(row[col('t')], held, fix ? 3 : 2);

@@ -18,6 +18,7 @@ export const ready = demo.then((d) => {
     plotLast: () => d.plots.lastValues(),
     plotNonFinite: () => d.plots.nonFiniteCount(),
     trajectoryPoints: () => d.view.pointCounts(),
+    windArrow: () => d.view.windArrow(),
     webgl: () => d.view.enabled,
   };
   return true;

@@ -9,7 +9,8 @@
 // message, the parameter controls are labelled, explained and filled from core's parameter table;
 // from 360 to 2560 px wide nothing overlaps and nothing scrolls sideways; with GPS + AHRS noise
 // (issue 17) the page shows the airship lost with the default gains and held once the noise is
-// declared, with the CLI's numbers; screenshots are saved.
+// declared, with the CLI's numbers; a 10 m/s wind set in the Wind controls (issue 20) keeps the
+// page running, its arrow and readout show it, and the run equals the CLI's; screenshots are saved.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -198,7 +199,7 @@ for (const [ref, patch] of [
 
 test('the plots and the 3-D trajectory have the data of the run', async () => {
   const points = await page.evaluate(() => window.strato.plotPoints());
-  assert.equal(Object.keys(points).length, 8);
+  assert.equal(Object.keys(points).length, 9);
   // 60 s at 1 kHz, one plotted sample per 0.05 s.
   for (const [id, n] of Object.entries(points)) assert.equal(n, 1200, `panel ${id}`);
   assert.equal(await page.evaluate(() => window.strato.webgl()), true, 'WebGL (software) is available');
@@ -212,7 +213,7 @@ test('the plots and the 3-D trajectory have the data of the run', async () => {
       return n;
     }),
   );
-  assert.equal(inked.length, 8);
+  assert.equal(inked.length, 9);
   for (const n of inked) assert.ok(n > 1000, `a panel has only ${n} painted pixels`);
   // "Plots show" switches the plotted law without changing the run.
   const shownBefore = await page.evaluate(() => window.strato.plotLast());
@@ -290,7 +291,7 @@ function assertLayout(m, width) {
       b.left >= -0.5 && b.right <= m.innerWidth + 0.5,
       `${at}: ${b.name} runs off the screen (${b.left}..${b.right})`,
     );
-  assert.equal(m.panels.length, 8);
+  assert.equal(m.panels.length, 9);
   for (const p of m.panels) {
     // The plot is sized from its panel, and its title, plotting area (axes included) and legend
     // stay inside the panel without running into each other.
@@ -578,6 +579,84 @@ test("BNFTSMC at 5 Hz diverges: the page stops it with core's reason, BSMC goes 
   assert.ok(Number.isFinite(m.bnftsmc.iae_pos), 'the metrics up to the refusal');
   await page.screenshot({ path: path.join(out, 'demo-5hz-diverged.png'), fullPage: true });
   await page.selectOption('#rate', '100');
+});
+
+test("a 10 m/s wind from the controls: the page keeps running, the arrow and the readout show it, the run is the CLI's", async () => {
+  // The controls' labels, tooltips and initial values are core's wind table's (speed, direction
+  // of the mean wind; the turbulence switch sets turbulence_probability).
+  const defaults = new wasm.Simulation();
+  for (const [id, key] of [
+    ['#wind-speed', 'speed'],
+    ['#wind-direction', 'direction'],
+  ]) {
+    const p = PARAMS[key];
+    assert.equal(p.section, 'wind');
+    assert.equal(await page.getAttribute(`label:has(${id})`, 'title'), `${p.description}; allowed ${p.allowed}`, key);
+    assert.equal((await page.textContent(`label:has(${id})`)).trim(), `wind ${key} [${p.units[0]}]`);
+    assert.equal(Number(await page.inputValue(id)), defaults.parameter(key), `${key}: core's default`);
+  }
+  defaults.free();
+  const t = PARAMS.turbulence_probability;
+  assert.equal(await page.getAttribute('label:has(#turbulence)', 'title'), `${t.description}; allowed ${t.allowed}`);
+  assert.match(await page.textContent('label:has(#turbulence)'), /turbulence \(turbulence_probability = 0\.0001\)/);
+  assert.equal(await page.isChecked('#turbulence'), false, 'still air by default');
+
+  // The tests before left overrides and a finished run: back to the controls alone, playing at 100x.
+  await page.evaluate(() => window.strato.override({}));
+  await page.selectOption('#speed', '100');
+  if ((await page.textContent('#play')).trim() === 'Play') await page.click('#play');
+  await page.waitForFunction(() => /still air/.test(document.getElementById('wind-readout').textContent), null, {
+    timeout: 60_000,
+  });
+  assert.equal((await page.evaluate(() => window.strato.windArrow())).visible, false, 'no arrow in still air');
+
+  // 10 m/s blowing north, set as a visitor does, while the page runs.
+  await page.fill('#wind-speed', '10');
+  await page.dispatchEvent('#wind-speed', 'change');
+  assert.equal((await page.textContent('#error')).trim(), '', 'core accepts it');
+  for (const law of LAWS) {
+    assert.deepEqual(await page.evaluate((l) => window.strato.scenario(l).wind.mean, law), [10, 0, 0], law);
+  }
+  await page.waitForFunction(() => window.statusSeen.at(-1)?.running && window.statusSeen.at(-1).t > 2, null, {
+    timeout: 60_000,
+  });
+  const readout = await page.textContent('#wind-readout');
+  assert.match(readout, /wind at the airship 10\.00 m\/s to 0° from north \(N 10\.00, E 0\.00, D 0\.00 m\/s\)/);
+  const airspeed = Number(/airspeed ([\d.]+) m\/s/.exec(readout)[1]);
+  assert.ok(airspeed > 0, readout);
+  const arrow = await page.evaluate(() => window.strato.windArrow());
+  assert.equal(arrow.visible, true, 'the 3-D view shows the wind');
+  assert.equal(arrow.speed, 10);
+  assert.deepEqual(arrow.direction, [1, 0, 0], 'pointing north, where the air moves to');
+  assert.ok(
+    Math.abs(arrow.length - 0.25 * arrow.span) < 1e-9 * arrow.span,
+    `length ${arrow.length} of span ${arrow.span}`,
+  );
+  assert.ok((await page.evaluate(() => window.strato.plotPoints())).air > 10, 'the wind and airspeed panel fills');
+  await page.screenshot({ path: path.join(out, 'demo-wind-10.png'), fullPage: true });
+
+  // The whole run equals the CLI's in that wind (60 s), and turbulence changes it as the CLI's.
+  const m = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
+  for (const law of LAWS) assert.deepEqual(m[law], cli(law, 'wind-10'), `${law} in a 10 m/s wind: bit for bit`);
+  await page.check('#turbulence');
+  assert.match(
+    await page.textContent('#wind-note'),
+    /Turbulence: Dryden, σ = 1\.4\d m\/s per component \(core, at 20000 m\)\./,
+  );
+  const turbulent = await page.evaluate(() => window.strato.runToEnd({ duration: 60 }));
+  for (const law of LAWS) assert.deepEqual(turbulent[law], cli(law, 'wind-10-turbulent'), `${law} in turbulence`);
+  const gusty = await page.evaluate(() => window.strato.windArrow());
+  assert.ok(gusty.visible && gusty.speed !== 10, `the arrow follows the turbulent wind: ${gusty.speed} m/s`);
+
+  // Turbulence in still air has no airspeed to be crossed at: core's message, the run goes on.
+  await page.fill('#wind-speed', '0');
+  await page.dispatchEvent('#wind-speed', 'change');
+  assert.match(await page.textContent('#error'), /invalid wind\.turbulence_airspeed = 0: allowed > 0 m\/s/);
+  await page.uncheck('#turbulence');
+  assert.equal((await page.textContent('#error')).trim(), '');
+  assert.equal(await page.evaluate(() => window.strato.scenario('bnftsmc').wind), undefined, 'still air again');
+  await page.evaluate(() => window.strato.override({}));
+  assert.equal((await page.evaluate(() => window.strato.windArrow())).visible, false);
 });
 
 test('play, pause and reset drive the live run', async () => {

@@ -6,7 +6,8 @@
 #  - writes the CLI's metrics for both laws as the reference: 60 s continuous and sampled (the
 #    paper's ESO at 1 kHz and 200 Hz), and the 200 s paper scenario sampled at 100 Hz (discrete
 #    observer and the paper's ESO) and 1 kHz (the paper's ESO), and with real sensors (SBAS and
-#    GPS with the AHRS at 100 Hz, default and declared noise, a 10 Hz GNSS),
+#    GPS with the AHRS at 100 Hz, default and declared noise, a 10 Hz GNSS), and in a 10 m/s wind
+#    with and without turbulence,
 #  - runs the node test of the package and the Playwright test of the page (node:test).
 # Outputs (reference JSON, screenshots) go to target/wasm-test/.
 set -euo pipefail
@@ -88,6 +89,15 @@ for law in bnftsmc bsmc; do
   for name in sbas sbas-declared sbas-declared-10hz gps gps-declared gps-declared-estimate; do
     ref "$law-$name" "$out/$name.toml" --law "$law"
   done
+done
+# Issue 20, wind: 10 m/s blowing north (the page's wind control at direction 0, which sets exactly
+# this mean), 60 s at 100 Hz; and with the page's turbulence on (turbulence_probability = 1e-4).
+printf 'measurement = "sampled"\ndt = 0.01\nduration = 60\n[wind]\nmean = [10.0, 0.0, 0.0]\n' >"$out/wind-10.toml"
+printf 'measurement = "sampled"\ndt = 0.01\nduration = 60\n[wind]\nmean = [10.0, 0.0, 0.0]\nturbulence_probability = 1e-4\n' \
+  >"$out/wind-10-turbulent.toml"
+for law in bnftsmc bsmc; do
+  ref "$law-wind-10" "$out/wind-10.toml" --law "$law"
+  ref "$law-wind-10-turbulent" "$out/wind-10-turbulent.toml" --law "$law"
 done
 # A sensor rate that does not divide the sample rate: the CLI's refusal, compared with the wasm's.
 sensor_toml sensors-bad-rate sbas 'position_rate = 30'

@@ -336,6 +336,14 @@ impl WasmSimulation {
         self.live.measurement_std().into_iter().map(JsValue::from_f64).collect()
     }
 
+    /// The Dryden std of each turbulence component of the run's `wind` table \[m/s\] (core's:
+    /// `turbulence_sigma`, or MIL-F-8785C's figure at `turbulence_probability` and
+    /// `turbulence_altitude`; 0 = no turbulence).
+    #[wasm_bindgen(getter, js_name = turbulenceSigma)]
+    pub fn turbulence_sigma(&self) -> f64 {
+        self.live.turbulence_sigma()
+    }
+
     /// Current time t_k \[s\].
     #[wasm_bindgen(getter)]
     pub fn time(&self) -> f64 {

@@ -183,6 +183,13 @@ impl LiveSimulation {
         self.scenario().measurement_noise().std
     }
 
+    /// The Dryden std of each turbulence component the run's `[wind]` table gives \[m/s\] (core's
+    /// `WindConfig::sigma`: the explicit `turbulence_sigma`, or MIL-F-8785C's figure at the
+    /// exceedance probability and altitude; 0 = none).
+    pub fn turbulence_sigma(&self) -> f64 {
+        self.scenario().wind.sigma()
+    }
+
     /// Sample time and RK4 step \[s\].
     pub fn set_dt(&mut self, dt: f64) -> Result<(), String> {
         let mut s = *self.scenario();
@@ -443,15 +450,22 @@ mod tests {
         match e {
             parameters::Entry::Controller(p) => (p.set)(&mut s.controller, i, v),
             parameters::Entry::Model(p) => (p.set)(&mut s.model, i, v),
+            parameters::Entry::Wind { p, .. } => (p.set)(&mut s.wind, i, v),
         }
         s
+    }
+
+    /// The controller and model entries (the wind's have values and refusals of their own:
+    /// `a_wind_set_by_key_is_the_scenario_wind`).
+    fn scalar_tables() -> impl Iterator<Item = parameters::Entry> {
+        parameters::all().filter(|e| !matches!(e, parameters::Entry::Wind { .. }))
     }
 
     #[test]
     fn every_parameter_of_cores_tables_is_set_and_read_by_key() {
         let mut live = LiveSimulation::new(&short()).unwrap();
         let original = *live.scenario();
-        for e in parameters::all() {
+        for e in scalar_tables() {
             let now = live.parameter(e.key()).unwrap();
             assert_eq!(now, e.get(&original));
             for i in 0..e.channels() {
@@ -481,12 +495,65 @@ mod tests {
     }
 
     #[test]
+    fn a_wind_set_by_key_is_the_scenario_wind() {
+        // The page's wind control: speed, then direction, then moderate turbulence, each by key
+        // through core's tables, is the scenario with that [wind] table; its samples carry the
+        // wind at the airship and the airspeed, and every wind key of the table is set and read.
+        let mut live = LiveSimulation::new(&short()).unwrap();
+        live.set_parameter("speed", &numbers(&[10.0])).unwrap();
+        live.set_parameter("direction", &numbers(&[core::f64::consts::FRAC_PI_2])).unwrap();
+        live.set_parameter("turbulence_probability", &numbers(&[1e-4])).unwrap();
+        let mut want = short();
+        want.wind.mean = [10.0 * libm_cos(core::f64::consts::FRAC_PI_2), 10.0, 0.0];
+        want.wind.turbulence_probability = 1e-4;
+        assert_eq!(live.scenario().wind.mean[1], 10.0);
+        assert_eq!(live.scenario().wind, want.wind, "{:?}", live.scenario().wind);
+        let mut native = Simulation::new(&want).unwrap();
+        let width = Sample::COLUMNS.len();
+        let col = |name: &str| Sample::COLUMNS.iter().position(|c| *c == name).unwrap();
+        let batch = live.run(200, 1).unwrap().to_vec();
+        for (k, row) in batch.chunks(width).enumerate() {
+            let s = native.step().unwrap();
+            assert_eq!(row[col("wind_east")].to_bits(), s.wind[1].to_bits(), "sample {k}");
+            assert_eq!(row[col("airspeed")].to_bits(), s.airspeed.to_bits(), "sample {k}");
+        }
+        // The turbulence moves the wind about its mean, with core's intensity at 20 km.
+        assert_eq!(live.turbulence_sigma(), want.wind.sigma());
+        assert!((live.turbulence_sigma() - 4.9 * 0.3048).abs() < 0.05, "{}", live.turbulence_sigma());
+        let east: Vec<f64> = batch.chunks(width).map(|r| r[col("wind_east")]).collect();
+        assert!(east.iter().any(|w| (w - 10.0).abs() > 1e-3), "turbulence on");
+        for (key, v) in [("seed", 7.0), ("gust_duration", 2.0), ("turbulence_step", 0.1)] {
+            live.set_parameter(key, &numbers(&[v])).unwrap();
+            assert_eq!(live.parameter(key).unwrap(), vec![v], "{key}");
+        }
+        // Refused in core's words at the key, nothing changed.
+        let before = *live.scenario();
+        let e = live.set_parameter("speed", &numbers(&[f64::NAN])).unwrap_err();
+        assert_eq!(e, "invalid wind.speed = NaN: allowed >= 0 and finite");
+        assert_eq!(*live.scenario(), before);
+        // Turbulence in still air has no airspeed to be crossed at: core refuses it.
+        live.set_parameter("turbulence_probability", &numbers(&[0.0])).unwrap();
+        live.set_parameter("speed", &numbers(&[0.0])).unwrap();
+        let calm = *live.scenario();
+        let e = live.set_parameter("turbulence_probability", &numbers(&[1e-4])).unwrap_err();
+        assert!(e.starts_with("invalid wind.turbulence_airspeed = 0: allowed > 0 m/s, or a mean wind"), "{e}");
+        assert_eq!(*live.scenario(), calm);
+    }
+
+    /// cos as core's table computes it (libm), for the expected mean.
+    fn libm_cos(x: f64) -> f64 {
+        let mut w = strato_core::WindConfig { mean: [1.0, 0.0, 0.0], ..Default::default() };
+        (strato_core::schema::find(&strato_core::schema::WIND_DERIVED, "direction").unwrap().set)(&mut w, 0, x);
+        w.mean[0]
+    }
+
+    #[test]
     fn a_refused_parameter_is_cores_message_and_changes_nothing() {
         let mut live = LiveSimulation::new(&short()).unwrap();
         live.advance(7).unwrap();
         let before = (*live.scenario(), live.simulation().step_index());
         let mut refused = 0;
-        for e in parameters::all().filter(|e| e.codes().is_none()) {
+        for e in scalar_tables().filter(|e| e.codes().is_none()) {
             for i in 0..e.channels() {
                 let mut values = numbers(&live.parameter(e.key()).unwrap());
                 values[i] = Value::Number(f64::NAN);
@@ -504,7 +571,7 @@ mod tests {
             }
         }
         // Every real channel refuses NaN.
-        let channels: usize = parameters::all().filter(|e| e.codes().is_none()).map(|e| e.channels()).sum();
+        let channels: usize = scalar_tables().filter(|e| e.codes().is_none()).map(|e| e.channels()).sum();
         assert_eq!(refused, channels);
         let e = live.set_parameter("k2", &numbers(&[2.5])).unwrap_err();
         assert_eq!(e, "invalid controller.k2 = 2.5: allowed 1 < k2 < 2");

@@ -1,11 +1,12 @@
-//! Every controller setting and model parameter as core's parameter tables define them
-//! (`strato_core::schema::CONTROLLER`, `CONTROLLER_INITIAL` and `MODEL`): found by key, read and
-//! set on a scenario, and listed for JavaScript with their units, meaning, allowed range and codes.
+//! Every controller setting, model parameter and wind key as core's parameter tables define them
+//! (`strato_core::schema::CONTROLLER`, `CONTROLLER_INITIAL`, `MODEL`, `WIND` and the mean wind's
+//! `WIND_DERIVED` speed and direction): found by key, read and set on a scenario, and listed for
+//! JavaScript with their units, meaning, allowed range and codes.
 //! Nothing about a parameter is written here; a refused value is refused by core's table and
 //! core's validation, in core's words.
 use serde::Serialize;
 use strato_core::schema::{self, Kind, Parameter, Variability};
-use strato_core::{ConfigError, ControllerConfig, ModelParams, Scenario};
+use strato_core::{ConfigError, ControllerConfig, ModelParams, Scenario, WindConfig};
 
 /// One value given for a channel: a number, or the name of a code (`"bsmc"`, `"discrete"`).
 #[derive(Debug, Clone, PartialEq)]
@@ -24,6 +25,14 @@ pub enum Entry {
     /// A model parameter: `scenario.model` (the controller's nominal model, and the plant's
     /// before mismatch).
     Model(&'static Parameter<ModelParams>),
+    /// A key of the wind field: `scenario.wind` (`derived`: the mean wind's speed or direction,
+    /// which sets `mean` and is not a key of the scenario file).
+    Wind {
+        /// The table entry.
+        p: &'static Parameter<WindConfig>,
+        /// True for `WIND_DERIVED`'s speed and direction.
+        derived: bool,
+    },
 }
 
 /// The same field of either table's entry.
@@ -32,13 +41,19 @@ macro_rules! field {
         match $entry {
             Entry::Controller(p) => p.$f,
             Entry::Model(p) => p.$f,
+            Entry::Wind { p, .. } => p.$f,
         }
     };
 }
 
-/// Every entry, controller settings first, each table in its own order.
+/// Every entry, controller settings first, then the model, then the wind, each table in its own
+/// order.
 pub fn all() -> impl Iterator<Item = Entry> {
-    schema::controller_parameters().map(Entry::Controller).chain(schema::MODEL.iter().map(Entry::Model))
+    schema::controller_parameters()
+        .map(Entry::Controller)
+        .chain(schema::MODEL.iter().map(Entry::Model))
+        .chain(schema::WIND.iter().map(|p| Entry::Wind { p, derived: false }))
+        .chain(schema::WIND_DERIVED.iter().map(|p| Entry::Wind { p, derived: true }))
 }
 
 /// The entry of `key`; an unknown key is refused by name, with the keys there are.
@@ -59,12 +74,18 @@ impl Entry {
         field!(self, key)
     }
 
-    /// The scenario section the key sits in: `controller` or `model`.
+    /// The scenario section the key sits in: `controller`, `model` or `wind`.
     pub fn section(self) -> &'static str {
         match self {
             Entry::Controller(_) => "controller",
             Entry::Model(_) => "model",
+            Entry::Wind { .. } => "wind",
         }
+    }
+
+    /// True for a quantity derived from scenario keys (the mean wind's speed and direction).
+    pub fn derived(self) -> bool {
+        matches!(self, Entry::Wind { derived: true, .. })
     }
 
     /// 1 or 6.
@@ -86,6 +107,7 @@ impl Entry {
             .map(|i| match self {
                 Entry::Controller(p) => (p.get)(&scenario.controller, i),
                 Entry::Model(p) => (p.get)(&scenario.model, i),
+                Entry::Wind { p, .. } => (p.get)(&scenario.wind, i),
             })
             .collect()
     }
@@ -102,8 +124,10 @@ impl Entry {
 
     /// `scenario` with this parameter set to `values`: one value (for every channel) or one per
     /// channel. Only the table's own checks are applied here (a code must be one of its
-    /// table, since core's setter keeps the old value otherwise); the caller has core validate
-    /// the whole scenario, so every range is core's and every message is core's.
+    /// table, since core's setter keeps the old value otherwise; a wind key always, since its
+    /// checks do not depend on the rest and core's setters drop what they cannot store: the
+    /// seed, or the speed and direction, which validation would not see); the caller has core
+    /// validate the whole scenario, so every range is core's and every message is core's.
     pub fn assign(self, scenario: &Scenario, values: &[Value]) -> Result<Scenario, String> {
         let n = self.channels();
         let values = match values.len() {
@@ -118,10 +142,11 @@ impl Entry {
         let mut next = *scenario;
         for (i, value) in values.iter().enumerate() {
             let v = self.number(i, value)?;
-            if self.codes().is_some() {
+            if self.codes().is_some() || matches!(self, Entry::Wind { .. }) {
                 let allowed = match self {
                     Entry::Controller(p) => (p.check)(&next.controller, i, v),
                     Entry::Model(p) => (p.check)(&next.model, i, v),
+                    Entry::Wind { p, .. } => (p.check)(&next.wind, i, v),
                 };
                 if !allowed {
                     return Err(self.error(i, v).to_string());
@@ -130,6 +155,7 @@ impl Entry {
             match self {
                 Entry::Controller(p) => (p.set)(&mut next.controller, i, v),
                 Entry::Model(p) => (p.set)(&mut next.model, i, v),
+                Entry::Wind { p, .. } => (p.set)(&mut next.wind, i, v),
             }
         }
         Ok(next)
@@ -160,6 +186,7 @@ impl Entry {
         match self {
             Entry::Controller(p) => p.channel_name(i),
             Entry::Model(p) => p.channel_name(i),
+            Entry::Wind { p, .. } => p.channel_name(i),
         }
     }
 
@@ -188,6 +215,10 @@ struct Listed {
     #[serde(skip_serializing_if = "Option::is_none")]
     codes: Option<Vec<Code>>,
     variability: &'static str,
+    /// True for the mean wind's speed and direction (set through `setParameter`, not keys of
+    /// the scenario's `wind` table).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    derived: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -197,14 +228,16 @@ struct Code {
 }
 
 /// Every entry as a JSON array of `{key, section, channels, units, description, allowed, kind,
-/// codes?, variability}` (`units`: one per channel; `kind`: `real` or `code`; `codes`:
-/// `[{code, name}]`; `variability`: `fixed` or `tunable`, as the FMU exposes it).
+/// codes?, variability, derived?}` (`units`: one per channel; `kind`: `real` or `code`; `codes`:
+/// `[{code, name}]`; `variability`: `fixed` or `tunable`, as the FMU exposes it; `derived`: true
+/// for the mean wind's speed and direction).
 pub fn listing_json() -> String {
     let listed: Vec<Listed> = all()
         .map(|e| {
             let units: &'static [&'static str; 6] = match e {
                 Entry::Controller(p) => &p.units,
                 Entry::Model(p) => &p.units,
+                Entry::Wind { p, .. } => &p.units,
             };
             Listed {
                 key: e.key(),
@@ -219,6 +252,7 @@ pub fn listing_json() -> String {
                     Variability::Fixed => "fixed",
                     Variability::Tunable => "tunable",
                 },
+                derived: e.derived(),
             }
         })
         .collect();
@@ -240,7 +274,10 @@ mod tests {
         // Nothing is written twice: every listed fact is read from core's table.
         let listed = listing();
         let controller: Vec<_> = schema::controller_parameters().collect();
-        assert_eq!(listed.len(), controller.len() + schema::MODEL.len());
+        assert_eq!(
+            listed.len(),
+            controller.len() + schema::MODEL.len() + schema::WIND.len() + schema::WIND_DERIVED.len()
+        );
         let expect = |l: &Json,
                       key: &str,
                       section: &str,
@@ -280,6 +317,12 @@ mod tests {
         for (l, p) in listed[controller.len()..].iter().zip(&schema::MODEL) {
             expect(l, p.key, "model", p.channels, &p.units, p.description, p.allowed, &p.kind, &p.variability);
         }
+        let wind = &listed[controller.len() + schema::MODEL.len()..];
+        for (l, p) in wind.iter().zip(schema::WIND.iter().chain(&schema::WIND_DERIVED)) {
+            expect(l, p.key, "wind", p.channels, &p.units, p.description, p.allowed, &p.kind, &p.variability);
+            let derived = schema::WIND_DERIVED.iter().any(|d| d.key == p.key);
+            assert_eq!(l.get("derived").is_some(), derived, "{}", p.key);
+        }
     }
 
     #[test]
@@ -294,16 +337,22 @@ mod tests {
 
     #[test]
     fn every_key_and_channel_round_trips_through_the_scenario() {
-        let s = Scenario::default();
-        for e in all() {
+        // The wind's keys have values of their own (a code-like probability, a whole seed, and a
+        // direction that needs a speed): a mean wind, so that turbulence has an airspeed.
+        let mut s = Scenario::default();
+        s.wind.mean = [3.0, 4.0, 0.0];
+        // (The derived speed and direction go through trigonometry: speed_then_direction_...)
+        for e in all().filter(|e| !e.derived()) {
             let now = e.get(&s);
             assert_eq!(now.len(), e.channels());
             for i in 0..e.channels() {
                 // A value core accepts, different from the current one (a code: another code).
-                let v = match e.codes() {
-                    Some(codes) => codes.iter().map(|(c, _)| f64::from(*c)).find(|c| *c != now[i]).unwrap(),
-                    None if now[i] == 0.0 => 0.5,
-                    None => now[i] * 1.01,
+                let v = match (e.codes(), e.key()) {
+                    (Some(codes), _) => codes.iter().map(|(c, _)| f64::from(*c)).find(|c| *c != now[i]).unwrap(),
+                    (None, "turbulence_probability") => 1e-3,
+                    (None, "seed") => 7.0,
+                    (None, _) if now[i] == 0.0 => 0.5,
+                    (None, _) => now[i] * 1.01,
                 };
                 let mut values: Vec<Value> = now.iter().map(|x| Value::Number(*x)).collect();
                 values[i] = Value::Number(v);
@@ -337,7 +386,7 @@ mod tests {
     fn refusals_are_cores_messages() {
         let s = Scenario::default();
         // Reals: the scenario set directly and validated by core gives the same words.
-        for e in all().filter(|e| e.codes().is_none()) {
+        for e in all().filter(|e| e.codes().is_none() && !matches!(e, Entry::Wind { .. })) {
             for i in 0..e.channels() {
                 let mut values: Vec<Value> = e.get(&s).into_iter().map(Value::Number).collect();
                 values[i] = Value::Number(f64::NAN);
@@ -346,6 +395,7 @@ mod tests {
                 match e {
                     Entry::Controller(p) => (p.set)(&mut direct.controller, i, f64::NAN),
                     Entry::Model(p) => (p.set)(&mut direct.model, i, f64::NAN),
+                    Entry::Wind { .. } => unreachable!(),
                 }
                 // Debug text: NaN is not equal to itself.
                 assert_eq!(format!("{next:?}"), format!("{direct:?}"), "{}[{i}]", e.key());
@@ -388,6 +438,44 @@ mod tests {
         );
         let e = find("kk").unwrap_err();
         assert!(e.starts_with("unknown parameter `kk`, expected one of `law`, `observer`"), "{e}");
-        assert!(e.ends_with("`Cnr`"), "{e}");
+        assert!(e.ends_with("`Cnr`, `mean`, `turbulence_probability`, `turbulence_altitude`, `turbulence_sigma`, `turbulence_length`, `turbulence_airspeed`, `turbulence_step`, `seed`, `gust_start`, `gust_duration`, `gust_amplitude`, `speed`, `direction`"), "{e}");
+    }
+
+    #[test]
+    fn wind_keys_are_checked_by_cores_table_before_they_are_set() {
+        // Core's setters drop what they cannot store (a seed of 1.5, a NaN speed would make the
+        // mean NaN only through trigonometry): every wind value is refused in core's words, at
+        // its key in section wind, before anything changes.
+        let s = Scenario::default();
+        let cases = [
+            ("seed", 1.5, "invalid wind.seed = 1.5: allowed a whole number 0 <= seed < 2^53"),
+            ("speed", -1.0, "invalid wind.speed = -1: allowed >= 0 and finite"),
+            ("direction", f64::NAN, "invalid wind.direction = NaN: allowed a finite number"),
+            (
+                "turbulence_probability",
+                0.5,
+                "invalid wind.turbulence_probability = 0.5: allowed 0 or one of 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6",
+            ),
+        ];
+        for (key, v, message) in cases {
+            assert_eq!(find(key).unwrap().assign(&s, &[Value::Number(v)]).unwrap_err(), message);
+        }
+        let mean = find("mean").unwrap();
+        assert_eq!(
+            mean.assign(&s, &[Value::Number(1.0), Value::Number(f64::INFINITY), Value::Number(0.0)]).unwrap_err(),
+            "invalid wind.mean[2] = inf: allowed a finite number"
+        );
+    }
+
+    #[test]
+    fn speed_then_direction_set_the_mean_wind() {
+        // The page's wind control: 10 m/s blowing to the east (pi/2 from north, clockwise).
+        let s = Scenario::default();
+        let s = find("speed").unwrap().assign(&s, &[Value::Number(10.0)]).unwrap();
+        let s = find("direction").unwrap().assign(&s, &[Value::Number(core::f64::consts::FRAC_PI_2)]).unwrap();
+        assert!((s.wind.mean[0]).abs() < 1e-12 && (s.wind.mean[1] - 10.0).abs() < 1e-12, "{:?}", s.wind.mean);
+        assert_eq!(s.wind.mean[2], 0.0);
+        assert!((find("speed").unwrap().get(&s)[0] - 10.0).abs() < 1e-12);
+        s.validate().unwrap();
     }
 }

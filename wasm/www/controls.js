@@ -2,7 +2,9 @@
 // in them (status, core's messages, the play button). The parameter controls ([data-parameter] in
 // index.html) take their labels, units, tooltips (meaning and allowed range), code options and
 // initial values from core's parameter table (`parameters()`) and core's defaults; so does the
-// declared-noise switch, which sets core's `controller.measurement_noise`.
+// declared-noise switch, which sets core's `controller.measurement_noise`, and so do the wind
+// controls ([data-wind]: the mean wind's speed and direction, and the turbulence switch, which
+// sets core's `wind.turbulence_probability`).
 
 const CHANGES_RESTART = [
   'duration',
@@ -13,7 +15,15 @@ const CHANGES_RESTART = [
   'rate',
   'sensor',
   'declared-noise',
+  'wind-speed',
+  'wind-direction',
+  'turbulence',
 ];
+// The turbulence switch's intensity: MIL-F-8785C's high-altitude figure at a probability of
+// exceedance of 1e-4, read by core at the airship's altitude (about 1.5 m/s at 20 km). The
+// figure's "moderate" curve (1e-3) is zero above 65 000 ft: in the stratosphere turbulence is rare,
+// and this is the lightest curve that has any (wasm/README.md, "Wind").
+export const TURBULENCE_PROBABILITY = 1e-4;
 // Every sensor class of the selector carries the AHRS on attitude (core's `sensors.attitude`).
 const ATTITUDE_SENSOR = 'ahrs';
 
@@ -69,6 +79,11 @@ export class Controls {
       parameters: this.parameterValues(),
       sensors: this.sensors(),
       declareNoise: this.el('declared-noise').checked,
+      wind: {
+        speed: this.num('wind-speed'),
+        direction: this.num('wind-direction'),
+        turbulence: this.el('turbulence').checked,
+      },
     };
   }
 
@@ -93,6 +108,7 @@ export class Controls {
    *  value (`defaults.parameter(key)`, core's default) of each parameter control, and the
    *  label and tooltip of the declared-noise switch (core's `measurement_noise`). */
   setupParameterControls(defaults) {
+    this.setupWindControls(defaults);
     const noise = this.parameters.get('measurement_noise');
     const declared = this.el('declared-noise');
     declared.after(` declare the noise (${noise.key} = the sensors' std)`);
@@ -110,6 +126,21 @@ export class Controls {
         el.value = String(Array.isArray(value) ? value[0] : value);
       }
     }
+  }
+
+  /** Label (key and unit), tooltip and initial value of the wind controls, from core's wind table
+   *  (the mean wind's speed and direction) and the turbulence switch's (turbulence_probability). */
+  setupWindControls(defaults) {
+    for (const el of this.doc.querySelectorAll('[data-wind]')) {
+      const p = this.parameters.get(el.dataset.wind);
+      el.before(`wind ${p.key} [${p.units[0]}] `);
+      el.closest('label').title = `${p.description}; allowed ${p.allowed}`;
+      el.value = String(defaults.parameter(p.key));
+    }
+    const p = this.parameters.get('turbulence_probability');
+    const switchEl = this.el('turbulence');
+    switchEl.after(` turbulence (${p.key} = ${TURBULENCE_PROBABILITY})`);
+    switchEl.closest('label').title = `${p.description}; allowed ${p.allowed}`;
   }
 
   /** The laws in "Plots show" and the 3-D view's legend. */
@@ -185,6 +216,17 @@ export class Controls {
         ` (position) and ${rates(report, [3, 4, 5])} (attitude).`;
     else observer = `Not declared: the observer's poles stay at ω_o (${rates(report, [0, 1, 2, 3, 4, 5])}).`;
     note.textContent = `${noise} ${observer}`;
+  }
+
+  /** The run's turbulence as core gives it (sigma of each component), or nothing. */
+  showTurbulence(sigma, altitude) {
+    this.el('wind-note').textContent =
+      sigma > 0 ? `Turbulence: Dryden, σ = ${sigma.toFixed(2)} m/s per component (core, at ${altitude} m).` : '';
+  }
+
+  /** The wind at the airship and its airspeed, from the shown law's last sample. */
+  showWind(text) {
+    this.el('wind-readout').textContent = text;
   }
 
   showPlaying(playing) {

@@ -7,7 +7,7 @@ import { Trace } from './trace.js';
 import { PLOTTED_COLUMNS } from './plots.js';
 import { SETTLED_BY_S } from './metrics-table.js';
 import { LawRunner } from './law-runner.js';
-import { deepMerge } from './controls.js';
+import { deepMerge, TURBULENCE_PROBABILITY } from './controls.js';
 
 const REQUEST_STEPS = 4000; // steps per worker request, about 20 ms of compute
 const IN_FLIGHT = 2; // requests queued per worker, so that it never waits for the page
@@ -18,6 +18,7 @@ const PLOT_INTERVAL = 0.05; // simulated seconds between plotted samples
 const MAX_LAG_S = 0.25; // a law that falls behind the chosen speed does not build a backlog
 
 const minOf = (runners, key) => Math.min(...runners.map((r) => r[key]));
+const WIND_COLUMNS = ['wind_north', 'wind_east', 'wind_down', 'airspeed'];
 
 export class Demo {
   #gen = 0; // generation of the run: replies of older runs are ignored
@@ -135,13 +136,14 @@ export class Demo {
     const first = next[this.laws[0]];
     this.controls.showAdvice(first.advice);
     this.controls.showSensors(first.measurementStd, first.observerReport, settings.declareNoise);
+    this.controls.showTurbulence(first.turbulenceSigma, first.scenario.wind?.turbulence_altitude);
     this.#gen += 1;
     this.#dt = first.scenario.dt;
     this.#totalSteps = first.totalSteps;
     this.#duration = first.scenario.duration;
     const every = Math.max(1, Math.round(PLOT_INTERVAL / this.#dt));
     const capacity = Math.floor(this.#totalSteps / every) + 2;
-    const kept = [...PLOTTED_COLUMNS, 'x', 'y', 'z'];
+    const kept = [...new Set([...PLOTTED_COLUMNS, 'x', 'y', 'z', ...WIND_COLUMNS])];
     this.#traces = Object.fromEntries(this.laws.map((law) => [law, new Trace(this.columns, kept, capacity)]));
     const { u_max, u_min } = first.scenario.controller;
     this.#limits = { u_max, u_min };
@@ -188,6 +190,7 @@ export class Demo {
         if (s.limitScale !== 1) sim.setLimitScale(s.limitScale);
         // The declared noise is what the sensors draw, as core's sensor classes give it.
         if (s.declareNoise) sim.patch({ controller: { measurement_noise: sim.measurementStd } });
+        this.#applyWind(sim, s.wind);
         out[law] = {
           scenario: sim.scenario(),
           totalSteps: sim.totalSteps,
@@ -196,12 +199,25 @@ export class Demo {
           advice: sim.samplingAdvice ?? '',
           measurementStd: sim.measurementStd,
           observerReport: sim.observerReport(),
+          turbulenceSigma: sim.turbulenceSigma,
         };
       } finally {
         sim.free();
       }
     }
     return out;
+  }
+
+  /** The wind controls through core's wind table: the speed, then the direction it blows to
+   *  (core keeps the speed when the direction is set), then the turbulence switch; still air
+   *  (speed 0, no turbulence) leaves the scenario's wind as it is. An override's wind keys win. */
+  #applyWind(sim, wind) {
+    if (wind.speed !== 0 || wind.turbulence) {
+      sim.setParameter('speed', wind.speed);
+      sim.setParameter('direction', wind.direction);
+      if (wind.turbulence) sim.setParameter('turbulence_probability', TURBULENCE_PROBABILITY);
+    }
+    if (this.#overrides.wind) sim.patch({ wind: this.#overrides.wind });
   }
 
   /** Sends each idle worker its next request, up to the step the chosen speed asks for. */
@@ -303,9 +319,31 @@ export class Demo {
     this.#draw();
   }
 
+  /** The wind at the shown law's airship (its last sample): the 3-D view's arrow and the readout. */
+  #drawWind(law) {
+    const trace = this.#traces[law];
+    const n = trace.length;
+    if (n === 0) {
+      this.view.showWind(null);
+      this.controls.showWind('');
+      return;
+    }
+    const [w, a] = [WIND_COLUMNS.slice(0, 3).map((c) => trace.view(c)[n - 1]), trace.view('airspeed')[n - 1]];
+    const at = ['x', 'y', 'z'].map((c) => trace.view(c)[n - 1]);
+    this.view.showWind(w, at);
+    const speed = Math.hypot(...w);
+    const to = (Math.atan2(w[1], w[0]) * 180) / Math.PI;
+    const wind = speed > 0 ? `${speed.toFixed(2)} m/s to ${((to + 360) % 360).toFixed(0)}° from north` : 'still air';
+    this.controls.showWind(
+      `${law.toUpperCase()} at t = ${trace.view('t')[n - 1].toFixed(2)} s: wind at the airship ${wind}` +
+        ` (N ${w[0].toFixed(2)}, E ${w[1].toFixed(2)}, D ${w[2].toFixed(2)} m/s), airspeed ${a.toFixed(2)} m/s`,
+    );
+  }
+
   #draw() {
     this.plots.update(this.#traces[this.controls.shownLaw], this.#limits);
     for (const law of this.laws) this.view.update(law, this.#traces[law]);
+    this.#drawWind(this.controls.shownLaw);
     this.view.render();
     const runs = Object.fromEntries(
       this.#runners.map((r) => [r.law, { time: r.time, error: r.error, worst: r.worst }]),

@@ -1,5 +1,6 @@
 // The time-series panels (uPlot): tracking errors, applied forces and torques against their dashed
-// saturation limits, observer error, and the lumped disturbance with its ESO estimate.
+// saturation limits, observer error, the lumped disturbance with its ESO estimate, and the wind at
+// the airship with its airspeed.
 import uPlot from './vendor/uplot/uPlot.esm.js';
 
 const C = ['#1f6feb', '#2da44e', '#cf222e'];
@@ -80,6 +81,17 @@ export const PANELS = [
       line('Dhat_phi', 'D̂ φ', C[0], [4, 3]),
       line('Dhat_theta', 'D̂ θ', C[1], [4, 3]),
       line('Dhat_psi', 'D̂ ψ', C[2], [4, 3]),
+    ],
+  },
+  {
+    id: 'air',
+    title: 'Wind at the airship (N, E, D) and airspeed |v_r|',
+    unit: 'm/s',
+    series: [
+      line('wind_north', 'wind N', C[0]),
+      line('wind_east', 'wind E', C[1]),
+      line('wind_down', 'wind D', C[2]),
+      line('airspeed', 'airspeed', '#555'),
     ],
   },
 ];

@@ -1,9 +1,12 @@
-// The 3-D view (three.js): the reference helix evaluated by core, and the flown trajectory of each
-// law. NED coordinates (x north, y east, z down) are shown with "up" as up: (x, y, z) -> (x, -z, y).
+// The 3-D view (three.js): the reference helix evaluated by core, the flown trajectory of each
+// law, and the wind at the shown law's airship as an arrow from it (its length grows with the
+// speed). NED coordinates (x north, y east, z down) are shown with "up" as up: (x, y, z) -> (x, -z, y).
 import * as THREE from 'three';
 import { OrbitControls } from './vendor/three/OrbitControls.js';
 
 const COLORS = { bnftsmc: 0x1f6feb, bsmc: 0xe07b00 };
+// The wind arrow's length per m/s, as a share of the view's span (10 m/s: a quarter of the span).
+const ARROW_PER_MPS = 0.025;
 
 /** True when a WebGL context can be had (headless runs without a GPU may have none). */
 function webglAvailable() {
@@ -20,6 +23,7 @@ export class TrajectoryView {
     this.container = container;
     this.lines = {};
     this.drawn = {};
+    this.wind = { visible: false, speed: 0, length: 0, direction: [0, 0, 0] };
     this.enabled = webglAvailable();
     if (!this.enabled) {
       container.textContent =
@@ -90,6 +94,11 @@ export class TrajectoryView {
       this.scene.add(marker);
     }
     const span = Math.max(...hi.map((h, k) => h - lo[k]), 50);
+    this.span = span;
+    this.arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 1, 0x2da44e);
+    this.arrow.visible = false;
+    this.wind = { visible: false, speed: 0, length: 0, direction: [0, 0, 0] };
+    this.scene.add(this.arrow);
     // A horizontal grid under the path for depth, and the camera looking at the path from above-side.
     const grid = new THREE.GridHelper(span * 1.4, 14, 0xc8ccd8, 0xdde0ea);
     grid.position.y = -(hi[2] - lo[2]) / 2 - span * 0.05;
@@ -119,6 +128,29 @@ export class TrajectoryView {
       this.markers[law].position.set(x[n - 1] - c[0], -(z[n - 1] - c[2]), y[n - 1] - c[1]);
       this.drawn[law] = n;
     }
+  }
+
+  /** The wind w (NED, m/s) at the airship's position p (NED), or none (null). */
+  showWind(w, p) {
+    if (!this.enabled || !this.arrow) return;
+    const speed = w ? Math.hypot(...w) : 0;
+    if (!(speed > 0)) {
+      this.arrow.visible = false;
+      this.wind = { visible: false, speed: 0, length: 0, direction: [0, 0, 0] };
+      return;
+    }
+    const length = ARROW_PER_MPS * this.span * speed;
+    const dir = new THREE.Vector3(w[0], -w[2], w[1]).normalize();
+    this.arrow.position.copy(this.toScene(p));
+    this.arrow.setDirection(dir);
+    this.arrow.setLength(length, Math.min(length * 0.3, this.span * 0.05), Math.min(length * 0.15, this.span * 0.025));
+    this.arrow.visible = true;
+    this.wind = { visible: true, speed, length, direction: w.map((x) => x / speed) };
+  }
+
+  /** The arrow as drawn (the test checks it follows the wind). */
+  windArrow() {
+    return { ...this.wind, span: this.span ?? 0 };
   }
 
   render() {
