@@ -55,6 +55,7 @@ cc "${CFLAGS[@]}" $here/bench_step.c -o "$out/bench_step" "$release/libstrato.a"
 cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header.c -o "$out/old_header" "${SHARED[@]}"
 cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header_v2.c -o "$out/old_header_v2" "${SHARED[@]}"
 cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header_v3.c -o "$out/old_header_v3" "${SHARED[@]}"
+cc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I $here $here/old_header_v4.c -o "$out/old_header_v4" "${SHARED[@]}"
 c++ -std=c++17 -Wall -Wextra -Werror -pedantic -I ffi/include $here/header_cpp.cpp -o "$out/header_cpp" -L"$release" -lstrato -Wl,-rpath,"$release"
 # ldd's output is read whole before grep: with pipefail, `ldd | grep -q` fails when grep stops
 # reading early and ldd dies of SIGPIPE.
@@ -335,6 +336,7 @@ echo "[c] bad arguments, config versions"
 "$out/old_header" && ok "a program built against the version-1 header is refused" || fail "old_header"
 "$out/old_header_v2" && ok "a program built against the version-2 header is refused" || fail "old_header_v2"
 "$out/old_header_v3" && ok "a program built against the version-2 airship config (header v3) is refused" || fail "old_header_v3"
+"$out/old_header_v4" && ok "a program built against the version-3 controller config (header v4) is refused" || fail "old_header_v4"
 
 echo "[c] API fuzzing: every exported function in random order with random arguments (fixed seed)"
 cc "${CFLAGS[@]}" $here/fuzz_api.c -o "$out/fuzz_api" "${SHARED[@]}"
