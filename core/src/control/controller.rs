@@ -17,9 +17,9 @@ use crate::control::output::ControlOutput;
 use crate::control::state::ControllerState;
 use crate::error::{ConfigError, StepError};
 use crate::estimation::discrete_observer::{DiscreteObserver, ObserverReport};
-use crate::estimation::eso::Observer;
+use crate::estimation::eso::Eso;
 use crate::estimation::sampled_observer::{
-    Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice,
+    Estimate, Freshness, HeldInputs, ObserverKind, SampledObserver, SamplingAdvice,
 };
 use crate::law::auxiliary::AuxState;
 use crate::law::bnftsmc::LawInput;
@@ -57,7 +57,7 @@ struct Pending {
 pub struct TrackingController {
     config: ControllerConfig,
     model: Airship,
-    eso: Observer,
+    eso: Eso,
     /// The discrete observer, with its gain memo.
     discrete: DiscreteObserver,
     law: ControlLaw,
@@ -80,7 +80,7 @@ impl TrackingController {
         let mut c = Self {
             config: *config,
             model: Airship::new(config.nominal)?,
-            eso: Observer::of(config),
+            eso: Eso::of(config),
             discrete: DiscreteObserver::of(config),
             law: ControlLaw::of(config),
             saturation: config.saturation(),
@@ -109,7 +109,7 @@ impl TrackingController {
         &self.model
     }
     /// The paper's ESO gains (used by `observer = eso` and by continuous measurement).
-    pub fn eso(&self) -> &Observer {
+    pub fn eso(&self) -> &Eso {
         &self.eso
     }
     /// The discrete observer.
@@ -307,7 +307,7 @@ impl TrackingController {
         }
         let p = self.pending.as_ref().ok_or(StepError::NoSample)?;
         let n = substeps(h, self.config.max_step);
-        let held = HeldSample {
+        let held = HeldInputs {
             model: &self.model,
             kin: &p.kin,
             y: &p.y_used,
@@ -369,7 +369,7 @@ impl TrackingController {
     ) -> ControllerState {
         let b_usat = self.model.input_gain(kin, &out.u);
         let drift = self.model.drift(kin, &state.x2_hat);
-        let e0 = Observer::output_error(y, &state.x1_hat);
+        let e0 = Eso::output_error(y, &state.x1_hat);
         let (x1_hat, x2_hat, d_hat) = self.eso.derivative(&e0, &state.x2_hat, &state.d_hat, &drift, &b_usat);
         let lambda = AuxState { lambda1: state.lambda1, lambda2: state.lambda2 };
         let b_du = || self.model.input_gain(kin, &(out.u - out.u_raw));

@@ -20,7 +20,7 @@
 use crate::config::controller::ControllerConfig;
 use crate::estimation::kalman::{self, Pole};
 use crate::estimation::sampled_observer::{
-    Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice,
+    Estimate, Freshness, HeldInputs, ObserverKind, SampledObserver, SamplingAdvice,
 };
 use crate::{Vector3, Vector6};
 
@@ -93,7 +93,7 @@ impl DiscreteObserver {
 
     /// The gains of an interval T > 0: on a channel with declared noise the steady-state Kalman
     /// gains, elsewhere the triple discrete pole at exp(-omega_o T).
-    pub fn gains(&self, t: f64) -> CorrectionGains {
+    pub fn correction_gains(&self, t: f64) -> CorrectionGains {
         let beta = self.omega_o.map(|w| libm::exp(-w * t));
         let one_minus = beta.map(|b| 1.0 - b);
         let mut g = CorrectionGains {
@@ -116,7 +116,7 @@ impl DiscreteObserver {
     /// The effective gains over T and the poles of each channel's error system
     /// e+ = (I - K H) A e+ (docs/control.md): what the boundaries report.
     pub fn report(&self, t: f64) -> ObserverReport {
-        let gains = self.gains(t);
+        let gains = self.correction_gains(t);
         let poles = core::array::from_fn(|i| {
             kalman::eigenvalues(&kalman::error_transition(t, &Vector3::new(gains.l1[i], gains.l2[i], gains.l3[i])))
         });
@@ -131,7 +131,7 @@ impl DiscreteObserver {
                 return gains;
             }
         }
-        let gains = self.gains(interval);
+        let gains = self.correction_gains(interval);
         self.cache.0[g] = Some((interval, gains));
         gains
     }
@@ -158,7 +158,7 @@ impl DiscreteObserver {
 
     /// The correction with gains already computed for the interval.
     pub fn correct_with(g: &CorrectionGains, prior: &Estimate, y: &Vector6) -> Estimate {
-        let e = crate::estimation::eso::Observer::output_error(y, &prior.x1);
+        let e = crate::estimation::eso::Eso::output_error(y, &prior.x1);
         Estimate {
             x1: prior.x1 + g.l1.component_mul(&e),
             x2: prior.x2 + g.l2.component_mul(&e),
@@ -186,12 +186,12 @@ impl SampledObserver for DiscreteObserver {
         if !(interval > 0.0) {
             return *prior;
         }
-        Self::correct_with(&self.gains(interval), prior, y)
+        Self::correct_with(&self.correction_gains(interval), prior, y)
     }
 
     /// One evaluation of a = F(y, x2_hat) + B(y) sat(u) + D_hat, held over h; `substeps` is
     /// not needed (the prediction is exact for a held acceleration).
-    fn predict(&self, post: &Estimate, held: &HeldSample<'_>, h: f64, _substeps: u32) -> Estimate {
+    fn predict(&self, post: &Estimate, held: &HeldInputs<'_>, h: f64, _substeps: u32) -> Estimate {
         let accel = held.drift + held.b_usat + post.d;
         predict_held(post, &accel, h)
     }
@@ -254,7 +254,7 @@ mod tests {
                     ControllerConfig { measurement_noise: [sigma; 6], disturbance_rate: [q; 6], ..Default::default() };
                 let o = DiscreteObserver::of(&c);
                 for t in [1e-9, 1e-3, 0.01, 1.0, 1e3] {
-                    let g = o.gains(t);
+                    let g = o.correction_gains(t);
                     assert!(
                         crate::all_finite(&g.l1) && crate::all_finite(&g.l2) && crate::all_finite(&g.l3),
                         "sigma {sigma} q {q} T {t}: {g:?}"
@@ -320,7 +320,7 @@ mod tests {
         // beta -> 1 - w T: L1 ~ 3 w T, L2 ~ 3 w^2 T, L3 ~ w^3 T (the continuous observer with all
         // three poles at -w, integrated over T).
         let (w, t) = (20.0, 1e-6);
-        let g = observer(w).gains(t);
+        let g = observer(w).correction_gains(t);
         assert!((g.l1[0] / (3.0 * w * t) - 1.0).abs() < 1e-4);
         assert!((g.l2[0] / (3.0 * w * w * t) - 1.0).abs() < 1e-4);
         assert!((g.l3[0] / (w * w * w * t) - 1.0).abs() < 1e-4);

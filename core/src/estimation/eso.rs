@@ -10,13 +10,13 @@
 //! The yaw component of e0 is wrapped to [-pi, pi) (the identity for |e0| < pi), so a yaw
 //! measurement wrapped by the sensor does not kick the observer by 2 pi.
 use crate::config::controller::ControllerConfig;
-use crate::estimation::sampled_observer::{Estimate, HeldSample, ObserverKind, SampledObserver, SamplingAdvice};
+use crate::estimation::sampled_observer::{Estimate, HeldInputs, ObserverKind, SampledObserver, SamplingAdvice};
 use crate::numerics::rk4::rk4_from;
 use crate::Vector6;
 
-/// Gains l, h, a1, a2, a3 and the derived betas.
+/// The paper's extended state observer (ESO): its gains l, h, a1, a2, a3 as the derived betas.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Observer {
+pub struct Eso {
     /// beta1 = a1 h l.
     pub beta1: f64,
     /// beta2 = a2 (h l)^2.
@@ -28,7 +28,11 @@ pub struct Observer {
 
 pub use crate::estimation::sampled_observer::MAX_SAMPLED_BANDWIDTH_STEP;
 
-impl Observer {
+/// The earlier name of [`Eso`], the paper's extended state observer.
+#[deprecated(note = "renamed Eso: the paper's extended state observer specifically")]
+pub type Observer = Eso;
+
+impl Eso {
     /// The observer of validated gains (A Hurwitz: a1, a2, a3 > 0 and a1 a2 > a3; h > l > 0:
     /// the ranges `ControllerConfig::validate` checks).
     pub fn new(l: f64, h: f64, a1: f64, a2: f64, a3: f64) -> Self {
@@ -78,14 +82,14 @@ impl Observer {
     }
 }
 
-impl SampledObserver for Observer {
+impl SampledObserver for Eso {
     /// The continuous observer corrects continuously, inside its derivative: nothing at a sample.
     fn correct(&self, prior: &Estimate, _y: &Vector6, _interval: f64) -> Estimate {
         *prior
     }
 
     /// The observer equations with y held, in `substeps` equal RK4 steps over h.
-    fn predict(&self, post: &Estimate, held: &HeldSample<'_>, h: f64, substeps: u32) -> Estimate {
+    fn predict(&self, post: &Estimate, held: &HeldInputs<'_>, h: f64, substeps: u32) -> Estimate {
         let all = held.fresh == crate::estimation::sampled_observer::Freshness::ALL;
         let f = |s: &Estimate, drift: Vector6| {
             let mut e0 = Self::output_error(held.y, &s.x1);
@@ -131,7 +135,7 @@ mod tests {
     #[test]
     fn default_gains_give_the_spec_betas_and_poles() {
         // docs/control.md: h l = 500, poles h l eig(A).
-        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005);
+        let o = Eso::new(10.0, 50.0, 3.0, 3.0, 0.005);
         assert_eq!((o.beta1, o.beta2, o.beta3), (1500.0, 750000.0, 625000.0));
         assert!((o.max_sample_time() - 2e-4).abs() < 1e-18);
         assert!(o.sample_time_too_long(1e-3) && !o.sample_time_too_long(1e-4));
@@ -150,13 +154,13 @@ mod tests {
     fn estimates_a_constant_disturbance() {
         // A double integrator driven by a constant D: the linear ESO error system is Hurwitz with a
         // constant input, so D_hat -> D and x2_hat -> x2 (F = 0, B = 0 here to isolate the observer).
-        let o = Observer::new(10.0, 50.0, 3.0, 3.0, 0.005);
+        let o = Eso::new(10.0, 50.0, 3.0, 3.0, 0.005);
         let d = Vector6::new(0.1, -0.2, 0.3, 1e-3, -2e-3, 5e-4);
         let (mut x1, mut x2) = (Vector6::zeros(), Vector6::repeat(1.0));
         let (mut x1h, mut x2h, mut dh) = (x1, Vector6::zeros(), Vector6::zeros());
         let dt = 1e-5;
         for _ in 0..4_000_000 {
-            let e0 = Observer::output_error(&x1, &x1h);
+            let e0 = Eso::output_error(&x1, &x1h);
             let (a, b, c) = o.derivative(&e0, &x2h, &dh, &Vector6::zeros(), &Vector6::zeros());
             x1h += a * dt;
             x2h += b * dt;

@@ -82,7 +82,7 @@ impl Default for Freshness {
 /// What is held over a sample interval: y_k, its kinematics, B(y_k) sat(u_k), and
 /// F(y_k, x2_hat) at the corrected estimate (already computed by the law).
 #[derive(Debug, Clone, Copy)]
-pub struct HeldSample<'a> {
+pub struct HeldInputs<'a> {
     /// The controller's nominal model.
     pub model: &'a Airship,
     /// Kinematics of y_k.
@@ -104,7 +104,7 @@ pub trait SampledObserver {
     fn correct(&self, prior: &Estimate, y: &Vector6, interval: f64) -> Estimate;
     /// The a-priori estimate at the end of an interval h, from the corrected one, with `held`
     /// constant; `substeps` is the number of RK4 substeps an integrating observer takes.
-    fn predict(&self, post: &Estimate, held: &HeldSample<'_>, h: f64, substeps: u32) -> Estimate;
+    fn predict(&self, post: &Estimate, held: &HeldInputs<'_>, h: f64, substeps: u32) -> Estimate;
     /// Advice when sampling at h degrades this observer, else None.
     fn sampling_advice(&self, h: f64) -> Option<SamplingAdvice>;
 }
