@@ -88,6 +88,9 @@ impl Reference for SampledReference {
 }
 
 /// The reference a controller follows.
+// The route's fixed arrays make it the largest variant (536 B): boxing it would cost `Copy`,
+// no_std without alloc in the step, and a heap allocation per controller.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ReferenceSource {
     /// The paper's helix (code 1).
