@@ -1,5 +1,6 @@
 //! The control step allocates nothing: a counting global allocator sees zero heap allocations
-//! over 10 000 controller steps (and over plant steps and simulation steps).
+//! over 10 000 controller steps (and over plant steps and simulation steps, with every kind of
+//! reference).
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -50,6 +51,33 @@ fn ten_thousand_steps_allocate_nothing() {
     let mut windy = [Measurement::Continuous, Measurement::Sampled].map(|measurement| {
         Simulation::new(&Scenario { measurement, wind, atmosphere: Atmosphere::Isa, ..Scenario::default() }).unwrap()
     });
+    // Station keeping, a route and a table reference (the table's pp form is borrowed).
+    static BREAKS: [f64; 2] = [0.0, 1_000.0];
+    static COEFFS: [[[f64; 4]; 6]; 1] =
+        [[[0.0, 0.0, 0.5, 0.0], [0.0, 0.0, 0.0, 460.0], [0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]]];
+    let table_ref = reference::ReferenceConfig {
+        kind: ReferenceKind::Table,
+        table: Some(reference::TableReference::new(&BREAKS, &COEFFS).unwrap()),
+        ..reference::ReferenceConfig::default()
+    };
+    let hold = reference::ReferenceConfig {
+        kind: ReferenceKind::Hold,
+        point: [-40.0, 460.0, -19_960.0],
+        heading: reference::HeadingSetting::IntoWind,
+        ..reference::ReferenceConfig::default()
+    };
+    let route = reference::ReferenceConfig {
+        kind: ReferenceKind::Route,
+        waypoints: reference::config::Waypoints::from_slice(&[[-40.0, 460.0, -19_960.0], [400.0, 460.0, -19_960.0]])
+            .unwrap(),
+        blend_time: 5.0,
+        ..reference::ReferenceConfig::default()
+    };
+    let mut missions = [(hold, wind), (route, wind::WindConfig::default()), (table_ref, wind::WindConfig::default())]
+        .map(|(reference, wind)| {
+            Simulation::new(&Scenario { measurement: Measurement::Sampled, reference, wind, ..Scenario::default() })
+                .unwrap()
+        });
     let mut x = InitialState::default().state();
     let mut t = 0.0;
     COUNTING.with(|c| c.set(true));
@@ -60,7 +88,7 @@ fn ten_thousand_steps_allocate_nothing() {
         x = plant.step(t, &x, &out.u, 1e-3).unwrap();
         sim.step().unwrap();
         sampled.step().unwrap();
-        for w in windy.iter_mut() {
+        for w in windy.iter_mut().chain(missions.iter_mut()) {
             w.step().unwrap();
         }
         t += 1e-3;
