@@ -21,7 +21,8 @@ use strato_core::{
 };
 
 /// The plant's initial-state parameters, x1(0) then nu(0) (the packaged airship's names).
-const INITIAL: [&str; 12] = ["x0", "y0", "z0", "phi0", "theta0", "psi0", "u0", "v0", "w0", "p0", "q0", "r0"];
+/// (core's names, written once.)
+const INITIAL: [&str; 12] = strato_core::INITIAL_NAMES;
 const REFERENCE: [&str; 3] = ["ref.", "ref.d", "ref.dd"];
 /// The controller's freshness inputs, by group (core's `Freshness::group` order).
 const FRESH: [&str; 2] = ["position_fresh", "attitude_fresh"];

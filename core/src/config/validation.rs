@@ -3,6 +3,7 @@
 //! types sit below the tables ([`crate::config::schema`] reads them), so their `validate` methods live
 //! here, above both: every key against its row, then the checks that span keys.
 use crate::config::controller::ControllerConfig;
+use crate::config::plant::{PlantConfig, PLANT};
 use crate::config::schema;
 use crate::error::ConfigError;
 use crate::model::params::ModelParams;
@@ -82,5 +83,17 @@ impl ReferenceConfig {
             p.validate(self)?;
         }
         Ok(())
+    }
+}
+
+impl PlantConfig {
+    /// Every row of [`PLANT`] (the initial state, max_step), then the model parameters and the
+    /// disturbance.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        for p in &PLANT {
+            p.validate(self)?;
+        }
+        self.model.validate()?;
+        self.disturbance.validate()
     }
 }
