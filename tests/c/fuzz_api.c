@@ -127,8 +127,12 @@ static void count_void(const char *fn) { (void)expect(STRATO_STATUS_OK, S_OK, fn
 
 /* ---- canaries ---- */
 typedef struct {
-    unsigned char bytes[1024]; /* larger than any struct written (strato_controller_config: 936) */
+    unsigned char bytes[4096]; /* larger than any struct written (checked below) */
 } canary_buf;
+/* A struct that outgrew the buffer would be written past its end: fail the build instead. */
+typedef char canary_holds_controller_config[sizeof(strato_controller_config) + 64 <= 4096 ? 1 : -1];
+typedef char canary_holds_airship_config[sizeof(strato_airship_config) + 64 <= 4096 ? 1 : -1];
+typedef char canary_holds_observer_gains[sizeof(strato_observer_gains) + 64 <= 4096 ? 1 : -1];
 static void paint(canary_buf *b) { memset(b->bytes, CANARY, sizeof b->bytes); }
 static int untouched(const canary_buf *b, size_t from) {
     size_t i;
