@@ -275,7 +275,10 @@ fn paper_writes_csvs_figures_and_report() {
     for f in ["bnftsmc_continuous.csv", "bsmc_sampled_eso_100hz.csv", "bnftsmc_sampled_discrete_100hz.csv"] {
         assert!(files.contains(&f.to_string()), "no {f}");
     }
-    assert_eq!(files.iter().filter(|f| f.starts_with("fig") && f.ends_with(".svg")).count(), 16);
+    assert_eq!(files.iter().filter(|f| f.starts_with("fig") && f.ends_with(".svg")).count(), 17);
+    // The station-keeping section: both laws in the shipped file and in its steady variant.
+    assert!(files.contains(&"fig20_station_keeping.svg".to_string()), "{files:?}");
+    assert!(text.contains("Station keeping (scenarios/station_keeping.toml"), "{text}");
     // The real-sensors section: three classes x two laws x three gains, each with two numbers.
     assert!(files.contains(&"fig19_noise.svg".to_string()), "{files:?}");
     let sensors = text.lines().filter(|l| ["RTK (", "SBAS (", "GPS ("].iter().any(|p| l.starts_with(p))).count();
