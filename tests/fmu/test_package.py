@@ -132,7 +132,7 @@ def test_mode_codes_are_enumerations_with_core_names():
     md = read_model_description(str(CTRL))
     v = {x.name: x for x in md.modelVariables}
     for name, items in [("law", ["bnftsmc", "bsmc"]), ("observer", ["eso", "discrete"]),
-                        ("switching", ["sign", "sat", "tanh"]), ("reference_source", ["helix", "external"])]:
+                        ("switching", ["sign", "sat", "tanh"]), ("reference_source", ["helix", "external", "hold", "route"])]:
         assert v[name].type == "Enumeration", name
         assert [(i.name, int(i.value)) for i in v[name].declaredType.items] == list(zip(items, range(1, 9))), name
 

@@ -5,15 +5,15 @@
 //! doStep; core caches it until t, y, the freshness inputs or the reference change) and
 //! `commit(H)` in doStep. After a step, u and err hold that step's sample until an input is set
 //! (`hold_output`, default true; fmu/README.md, "When u is computed"). No control logic here.
-use crate::reference::ReferenceKind;
+use crate::reference::{reference_rows, ReferenceValues};
 use crate::report::initialization_lines;
 use crate::saved::SavedController;
 use crate::variables::{self, setting, y0, Role, SETTINGS};
 use strato_core::controller::REACQUIRE_DISTANCE;
 use strato_core::schema::{Kind, MODEL};
 use strato_core::{
-    ConfigError, ControlOutput, ControllerConfig, Freshness, ReferencePoint, ReferenceSource, SampledReference,
-    TrackingController, Vector6,
+    ConfigError, ControlOutput, ControllerConfig, Freshness, ReferenceKind, ReferencePoint, ReferenceSource,
+    SampledReference, TrackingController, Vector6,
 };
 use strato_fmi2::model::{Feedthrough, Model, ModelError};
 use strato_fmi2::variable::{Table, Value};
@@ -26,6 +26,8 @@ pub struct ControllerModel {
     // reported with its value rather than lost (indexed like [`setting`]; unused for reals).
     pub(crate) codes: [i32; SETTINGS],
     pub(crate) reference_source: i32,
+    // The hold and route parameters as set.
+    pub(crate) reference_values: ReferenceValues,
     pub(crate) y: Vector6,
     pub(crate) reference: ReferencePoint,
     // position_fresh and attitude_fresh: which groups of y are new measurements at this sample.
@@ -66,7 +68,7 @@ impl ControllerModel {
                 (p.set)(&mut cfg, 0, code as f64);
             }
         }
-        Ok((cfg, ReferenceKind::from_code(self.reference_source)?.source(self.reference)))
+        Ok((cfg, self.reference_values.source(self.reference_source, self.reference)?))
     }
 
     pub(crate) fn build(&self) -> Result<TrackingController, ConfigError> {
@@ -132,7 +134,8 @@ impl Model for ControllerModel {
         }
         Self {
             codes,
-            reference_source: crate::reference::REFERENCE_SOURCE_CODES[0].0,
+            reference_source: ReferenceKind::Helix.code(),
+            reference_values: ReferenceValues::default(),
             config,
             y: y0(),
             reference: ReferencePoint::default(),
@@ -160,6 +163,9 @@ impl Model for ControllerModel {
             Role::ReferenceSource => return Ok(Value::Integer(self.reference_source)),
             Role::HoldOutput => return Ok(Value::Boolean(self.hold_output)),
             Role::Fresh(g) => return Ok(Value::Boolean(self.fresh.group(g))),
+            Role::Reference(k, i) => (reference_rows()[k].get)(&self.reference_values.config, i),
+            Role::WaypointCount => return Ok(Value::Integer(self.reference_values.waypoint_count)),
+            Role::Waypoint(k, i) => self.reference_values.waypoints[k][i],
         }))
     }
 
@@ -180,6 +186,11 @@ impl Model for ControllerModel {
             (Role::HoldOutput, Value::Boolean(v)) => self.hold_output = v,
             (Role::Fresh(0), Value::Boolean(v)) => self.fresh.position = v,
             (Role::Fresh(_), Value::Boolean(v)) => self.fresh.attitude = v,
+            (Role::Reference(k, i), Value::Real(v)) => {
+                (reference_rows()[k].set)(&mut self.reference_values.config, i, v)
+            }
+            (Role::WaypointCount, Value::Integer(v)) => self.reference_values.waypoint_count = v,
+            (Role::Waypoint(k, i), Value::Real(v)) => self.reference_values.waypoints[k][i] = v,
             // Outputs and kind mismatches are refused by the glue before reaching here.
             _ => {}
         }
@@ -326,7 +337,8 @@ mod tests {
         m.set(Role::ReferenceSource, Value::Integer(0));
         assert_eq!(
             m.initialize(0.0).unwrap_err().to_string(),
-            "invalid reference_source = 0: allowed 1 (helix) or 2 (external)"
+            "invalid reference_source = 0: allowed 1 (helix), 2 (external), 3 (hold), 4 (route), 5 (table, scenario \
+             files only)"
         );
         let omega = (0..SETTINGS).find(|&k| setting(k).key == "omega_o").unwrap();
         let mut m = ControllerModel::new();

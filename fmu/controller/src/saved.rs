@@ -2,6 +2,7 @@
 //! once built, core's controller state, as typed structs the one codec of `strato_fmi2::codec`
 //! writes field by field in declaration order (the order is the layout).
 use crate::model::{ControllerModel, HeldOutputs};
+use crate::reference::ReferenceValues;
 use crate::variables::SETTINGS;
 use strato_core::{ControllerConfig, ControllerState, Freshness, ReferencePoint, Vector6};
 
@@ -16,6 +17,8 @@ pub struct SavedController {
     pub codes: [i32; SETTINGS],
     /// reference_source as set.
     pub reference_source: i32,
+    /// The hold and route parameters as set.
+    pub reference_values: ReferenceValues,
     /// The measurement inputs.
     pub y: Vector6,
     /// The ref.* inputs.
@@ -47,6 +50,7 @@ strato_fmi2::codec_struct!(SavedController {
     config: ControllerConfig,
     codes: [i32; SETTINGS],
     reference_source: i32,
+    reference_values: ReferenceValues,
     y: Vector6,
     reference: ReferencePoint,
     fresh: Freshness,
@@ -63,6 +67,7 @@ impl SavedController {
             config: m.config,
             codes: m.codes,
             reference_source: m.reference_source,
+            reference_values: m.reference_values,
             y: m.y,
             reference: m.reference,
             fresh: m.fresh,
@@ -82,6 +87,7 @@ impl SavedController {
             config: self.config,
             codes: self.codes,
             reference_source: self.reference_source,
+            reference_values: self.reference_values,
             y: self.y,
             reference: self.reference,
             fresh: self.fresh,

@@ -4,9 +4,12 @@
 //! every setting and the nominal model come from core's parameter tables
 //! (`strato_core::schema::CONTROLLER`, `CONTROLLER_INITIAL`, `MODEL`) through
 //! [`strato_fmi2::parameter_rows`].
-use crate::reference::{REFERENCE_SOURCE_ALLOWED, REFERENCE_SOURCE_CODES};
+use crate::reference::reference_rows;
+use strato_core::reference::{ReferenceConfig, MAX_WAYPOINTS};
 use strato_core::schema::{Parameter, CONTROLLER, CONTROLLER_INITIAL, MODEL};
+use strato_core::ReferenceKind;
 use strato_core::{ControllerConfig, InitialState, Vector6, AXES, INPUTS};
+use strato_fmi2::parameter_rows::NED;
 use strato_fmi2::parameter_rows::{push_parameters, Rows};
 use strato_fmi2::variable::{Causality as C, Channels, Table, Unit, Value, Variability as V};
 
@@ -41,6 +44,13 @@ pub enum Role {
     HoldOutput,
     /// Whether measurement group `.0` of y (0 = position, 1 = attitude) is a new measurement.
     Fresh(usize),
+    /// Channel `.1` of the hold or route parameter `.0` (index into
+    /// [`crate::reference::reference_rows`]).
+    Reference(usize, usize),
+    /// How many waypoints the route flies.
+    WaypointCount,
+    /// Waypoint `.0`, component `.1` (north, east, down).
+    Waypoint(usize, usize),
 }
 
 impl Role {
@@ -116,12 +126,14 @@ pub fn table() -> Table<Role> {
         C::Parameter,
         V::Fixed,
         Unit::One,
-        Value::Integer(REFERENCE_SOURCE_CODES[0].0),
-        "reference: 1 = the paper's helix (docs/scenario.md), 2 = the ref.* inputs",
-        REFERENCE_SOURCE_ALLOWED,
+        Value::Integer(ReferenceKind::Helix.code()),
+        "reference: 1 = the paper's helix (docs/scenario.md), 2 = the ref.* inputs, 3 = hold a point \
+         (reference.point[1..3], reference.heading), 4 = a waypoint route (reference.waypoint_count, \
+         reference.waypoints[k].*, reference.speed, reference.blend_time)",
+        ReferenceKind::ALLOWED,
         Role::ReferenceSource,
     )
-    .enumeration("ReferenceSource", REFERENCE_SOURCE_CODES);
+    .enumeration("ReferenceSource", ReferenceKind::PARAMETRIC);
     t.push(
         "hold_output",
         C::Parameter,
@@ -155,6 +167,38 @@ pub fn table() -> Table<Role> {
             "",
             Role::Fresh(g),
         );
+    }
+    // The hold and route parameters, after every older row (their value references unchanged).
+    push_parameters(
+        &mut t,
+        &reference_rows(),
+        &ReferenceConfig::default(),
+        Rows { prefix: "reference.", what: "", role: &|k, i| Role::Reference(k, i) },
+    );
+    let defaults = crate::reference::ReferenceValues::default();
+    t.push(
+        "reference.waypoint_count",
+        C::Parameter,
+        V::Fixed,
+        Unit::One,
+        Value::Integer(defaults.waypoint_count),
+        "route: how many of the waypoints reference.waypoints[1..8] it flies, in order",
+        "2 to 8 waypoints (MAX_WAYPOINTS)",
+        Role::WaypointCount,
+    );
+    for k in 0..MAX_WAYPOINTS {
+        for (i, direction) in NED.iter().enumerate() {
+            t.push(
+                format!("reference.waypoints[{}].{direction}", k + 1),
+                C::Parameter,
+                V::Fixed,
+                Unit::Metre,
+                Value::Real(defaults.waypoints[k][i]),
+                format!("route: waypoint {}, {direction} (NED)", k + 1),
+                "a finite number; legs at least speed x blend_time long, with horizontal extent",
+                Role::Waypoint(k, i),
+            );
+        }
     }
     t
 }
@@ -218,7 +262,17 @@ mod tests {
             let v = t.by_name(p.key).unwrap();
             assert_eq!((v.allowed, v.unit), (p.allowed, unit(p.units[0])));
         }
-        let words: Vec<String> = REFERENCE_SOURCE_CODES.iter().map(|(c, n)| format!("{c} ({n})")).collect();
-        assert_eq!(REFERENCE_SOURCE_ALLOWED, words.join(" or "));
+        // reference_source: core's parametric codes and allowed text, nothing written here.
+        let source = t.by_name("reference_source").unwrap();
+        assert_eq!(
+            (source.allowed, source.items.as_ref().unwrap().1),
+            (ReferenceKind::ALLOWED, ReferenceKind::PARAMETRIC)
+        );
+        for p in reference_rows() {
+            for i in 0..p.channels {
+                let v = t.by_name(&format!("reference.{}", p.channel_name(i))).unwrap();
+                assert_eq!((v.allowed, v.unit), (p.allowed, unit(p.units[i])), "{}", v.name);
+            }
+        }
     }
 }

@@ -18,8 +18,9 @@ pub const MAGIC: [u8; 16] = *b"STRATO-FMU-STATE";
 /// carries the interval since the last correction per measurement group (two reals, core's
 /// `ControllerState.interval`), its configuration the parameters measurement_noise[1..6] and
 /// disturbance_rate[1..6] (core's table), and the freshness inputs (one byte, core's bit mask).
-/// 6: the airship's values carry its wind inputs and wind-field parameters.
-pub const VERSION: u32 = 6;
+/// 6: the airship's values carry its wind inputs and wind-field parameters. 7: the
+/// controller's values carry the hold and route parameters.
+pub const VERSION: u32 = 7;
 
 /// Everything an instance needs to resume: FMI phase, time, the model (variables and state).
 #[derive(Debug, Clone)]
