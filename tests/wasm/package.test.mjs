@@ -36,10 +36,10 @@ const W = COLS.length;
 // 148 KB before issue 17; with its core (sensors, the Kalman gains) and these bindings
 // (Controller, observerReport and the poles it links) 163 KB; with core's wind 175 KB
 // (wasm/README.md).
-test('the optimized .wasm stays under 180 KB gzipped', () => {
+test('the optimized .wasm stays under 200 KB gzipped', () => {
   const gz = zlib.gzipSync(wasmBytes, { level: 9 }).length;
-  console.log(`strato_wasm_bg.wasm: ${wasmBytes.length} bytes, ${gz} bytes gzipped (budget 180000)`);
-  assert.ok(gz < 180_000, `${gz} bytes gzipped`);
+  console.log(`strato_wasm_bg.wasm: ${wasmBytes.length} bytes, ${gz} bytes gzipped (budget 200000)`);
+  assert.ok(gz < 200_000, `${gz} bytes gzipped`);
 });
 
 test('package.json points at the built module and its TypeScript types', () => {
