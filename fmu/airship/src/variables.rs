@@ -11,8 +11,8 @@ use strato_fmi2::variable::{Causality as C, Channels, Table, Unit, Value, Variab
 
 /// Names of the body velocities nu.
 pub const BODY: [&str; 6] = ["vx", "vy", "vz", "p", "q", "r"];
-/// Names of the initial-state parameters: x1(0), then nu(0).
-pub const INITIAL: [&str; 12] = ["x0", "y0", "z0", "phi0", "theta0", "psi0", "u0", "v0", "w0", "p0", "q0", "r0"];
+/// Names of the initial-state parameters: x1(0), then nu(0) (core's, written once).
+pub const INITIAL: [&str; 12] = strato_core::INITIAL_NAMES;
 
 /// What an airship variable stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
