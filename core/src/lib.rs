@@ -102,7 +102,7 @@ pub type Vector3 = nalgebra::Vector3<f64>;
 /// 3x3 matrix of f64.
 pub type Matrix3 = nalgebra::Matrix3<f64>;
 
-pub use config::controller::{ControllerConfig, Law};
+pub use config::controller::{ControllerConfig, DisturbanceModel, Law};
 pub use control::controller::TrackingController;
 pub use control::output::ControlOutput;
 pub use control::state::ControllerState;

@@ -79,9 +79,14 @@ fn a_ten_hertz_gnss_under_a_hundred_hertz_loop() {
 
 /// Peak |zeta_e| over [120, 160] s with a 10 s position outage from 120 s (RTK, 200 s run).
 fn outage_peak(law: Law, seed: u64, declare: bool) -> f64 {
+    outage_peak_with(law, seed, declare, DisturbanceModel::Constant)
+}
+
+fn outage_peak_with(law: Law, seed: u64, declare: bool, model: DisturbanceModel) -> f64 {
     let mut sc = scenario(law, PositionSensor::Rtk, seed);
     sc.duration = 200.0;
     sc.sensors.outages = Outages::from_slice(&[[120.0, 130.0]]).unwrap();
+    sc.controller.disturbance_model = model;
     if declare {
         sc = declared(sc);
     }
@@ -99,8 +104,8 @@ fn a_ten_second_outage_is_flown_on_prediction() {
     // Through the outage the observer predicts with D_hat held while the paper's disturbance
     // changes at up to 6.5 mm/s^3 (1.08 m of drift in 10 s alone) and D_hat carries its noise
     // and lag from before the outage; the first fix is corrected with the gains of the 10 s
-    // interval. Measured (docs/control.md): peaks 0.9-2.7 m over seeds 1-8, mean 2.0 m, against
-    // the 1.5 m the issue asks (missed; a D-rate state would remove the drift).
+    // interval. Measured (docs/control.md): peaks 0.9-2.7 m over seeds 1-8, mean 2.0 m, above
+    // 1.5 m; the ramp model (next test) brings it within.
     let peaks: Vec<f64> = std::thread::scope(|s| {
         let h: Vec<_> = (1..=2).map(|seed| s.spawn(move || outage_peak(Law::Bnftsmc, seed, true))).collect();
         h.into_iter().map(|h| h.join().unwrap()).collect()
@@ -111,6 +116,25 @@ fn a_ten_second_outage_is_flown_on_prediction() {
     // With the default bandwidth (20 rad/s) D_hat is noisy at the outage's start, and held for
     // 10 s that noise flies the airship tens of metres off: why the noise must be declared.
     assert!(outage_peak(Law::Bnftsmc, 1, false) > 20.0);
+}
+
+#[test]
+fn the_ramp_model_flies_the_outage_within_the_goal() {
+    // With D's rate estimated, the prediction carries D along its ramp through the outage: the
+    // paper's disturbance (a sinusoid of period 63 s) then drifts the estimate only by its
+    // curvature, and D_hat is less noisy at the outage's start (the ramp model needs a smaller
+    // process noise to follow the same D). Measured (docs/control.md): peaks 0.45-1.25 m over
+    // seeds 1-8, mean 0.87 m (BNFTSMC; BSMC mean 0.90 m), against 2.0 m with the constant model
+    // and the goal's 1.5 m.
+    let peaks: Vec<f64> = std::thread::scope(|s| {
+        let h: Vec<_> = (1..=2)
+            .map(|seed| s.spawn(move || outage_peak_with(Law::Bnftsmc, seed, true, DisturbanceModel::Ramp)))
+            .collect();
+        h.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for p in &peaks {
+        assert!(*p < 1.5, "peak {p:.3} m");
+    }
 }
 
 #[test]

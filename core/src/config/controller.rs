@@ -27,6 +27,26 @@ crate::coded_enum!(
     [ObserverKind::Eso => (1, "eso"), ObserverKind::Discrete => (2, "discrete")]
 );
 
+/// The discrete observer's model of the lumped disturbance on a channel with declared noise
+/// (`controller.disturbance_model`; docs/control.md, "Ramp disturbance model").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DisturbanceModel {
+    /// D a random walk of intensity `disturbance_rate` (code 1, the default): the gains of the
+    /// spec's three-state model.
+    #[default]
+    Constant,
+    /// D a ramp whose rate is a random walk of intensity `disturbance_rate_change` (code 2): a
+    /// fourth state per channel estimates D's rate, and predictions carry D along it.
+    Ramp,
+}
+
+crate::coded_enum!(
+    DisturbanceModel,
+    "a disturbance model",
+    [DisturbanceModel::Constant => (1, "constant"), DisturbanceModel::Ramp => (2, "ramp")]
+);
+
 /// Which control law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -61,6 +81,12 @@ pub struct ControllerConfig {
     /// [m/s^2 per sqrt(s), rad/s^2 per sqrt(s)], used with a declared measurement noise.
     #[serde(deserialize_with = "one_or_six")]
     pub disturbance_rate: [f64; 6],
+    /// The disturbance model of the declared-noise channels: constant (the spec's) or ramp.
+    pub disturbance_model: DisturbanceModel,
+    /// How fast D's rate may change under the ramp model: the intensity of its random-walk
+    /// model [m/s^3 per sqrt(s), rad/s^3 per sqrt(s)].
+    #[serde(deserialize_with = "one_or_six")]
+    pub disturbance_rate_change: [f64; 6],
     /// ESO scaling gain l.
     pub l: f64,
     /// ESO gain h (> l).
@@ -118,6 +144,8 @@ impl Default for ControllerConfig {
             omega_o: [20.0; 6],
             measurement_noise: [0.0; 6],
             disturbance_rate: DEFAULT_DISTURBANCE_RATE,
+            disturbance_model: DisturbanceModel::Constant,
+            disturbance_rate_change: DEFAULT_DISTURBANCE_RATE_CHANGE,
             l: 10.0,
             h: 50.0,
             a1: 3.0,
@@ -148,6 +176,12 @@ impl Default for ControllerConfig {
 /// position, measured best across RTK, SBAS and GPS noise; on attitude the same ratio to the
 /// paper's disturbance amplitude (1e-3 rad/s^2 against 0.05 m/s^2): 8e-4.
 pub const DEFAULT_DISTURBANCE_RATE: [f64; 6] = [0.04, 0.04, 0.04, 8e-4, 8e-4, 8e-4];
+
+/// The default rate change q_r of the ramp model (docs/control.md, "Ramp disturbance model"):
+/// measured on the paper scenario at 100 Hz with RTK and SBAS noise declared, 2e-3 on position
+/// (best of 1e-3..4e-3 for both laws, and the 10 s outage's drift halved) and 1e-4 on attitude
+/// (best of 1e-5..4e-4 over BNFTSMC with RTK and BSMC with GPS).
+pub const DEFAULT_DISTURBANCE_RATE_CHANGE: [f64; 6] = [2e-3, 2e-3, 2e-3, 1e-4, 1e-4, 1e-4];
 
 /// `omega_o = 20` or `omega_o = [20, 20, 20, 20, 20, 20]`.
 fn one_or_six<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 6], D::Error> {

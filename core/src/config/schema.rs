@@ -4,7 +4,7 @@
 //! Validation, the scenario comments of `strato scenario --print-default`, the FMU variable rows,
 //! the C header's comments and the bindings all read these tables (docs/control.md, "Defaults and
 //! allowed ranges"; docs/model.md, "Validity of the parameters").
-use crate::config::controller::{ControllerConfig, Law};
+use crate::config::controller::{ControllerConfig, DisturbanceModel, Law};
 use crate::error::ConfigError;
 use crate::estimation::sampled_observer::ObserverKind;
 use crate::law::error_source::ErrorSource;
@@ -119,6 +119,7 @@ const SECOND: [&str; 6] = ["s"; 6];
 const NOISE: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
 /// Units of q: m/s^2 per sqrt(s) and rad/s^2 per sqrt(s) (FMU unit names m/s2.5, rad/s2.5).
 const DISTURBANCE_RATE: [&str; 6] = ["m/s2.5", "m/s2.5", "m/s2.5", "rad/s2.5", "rad/s2.5", "rad/s2.5"];
+const DISTURBANCE_RATE_CHANGE: [&str; 6] = ["m/s3.5", "m/s3.5", "m/s3.5", "rad/s3.5", "rad/s3.5", "rad/s3.5"];
 
 fn finite(v: f64) -> bool {
     v.is_finite()
@@ -203,7 +204,7 @@ pub const REFERENCE_SOURCE_CODES: &[(i32, &str)] = crate::reference::ReferenceKi
 
 /// Every setting of [`ControllerConfig`] except its nominal model (see [`MODEL`]).
 #[rustfmt::skip] // one entry per line: the line that defines the parameter
-pub static CONTROLLER: [Parameter<ControllerConfig>; 25] = [
+pub static CONTROLLER: [Parameter<ControllerConfig>; 27] = [
     code!("law", law, Law, Fixed, "control law: 1 = BNFTSMC (the paper's), 2 = BSMC (the baseline)",
         "1 (bnftsmc) or 2 (bsmc)"),
     code!("observer", observer, ObserverKind, Fixed,
@@ -218,6 +219,12 @@ pub static CONTROLLER: [Parameter<ControllerConfig>; 25] = [
     channels!("disturbance_rate", disturbance_rate, DISTURBANCE_RATE, Tunable,
         "rate of change of the lumped disturbance D (random-walk intensity q of the Kalman gains)",
         "disturbance_rate > 0 (and finite)", |_, _, v| positive(v)),
+    code!("disturbance_model", disturbance_model, DisturbanceModel, Fixed,
+        "model of D on declared-noise channels: 1 = constant (a random walk, the spec's three states), 2 = ramp \
+         (a fourth state estimates D's rate)", "1 (constant) or 2 (ramp)"),
+    channels!("disturbance_rate_change", disturbance_rate_change, DISTURBANCE_RATE_CHANGE, Tunable,
+        "rate of change of D's rate under the ramp model (random-walk intensity q_r of its Kalman gains)",
+        "disturbance_rate_change > 0 (and finite)", |_, _, v| positive(v)),
     scalar!("l", l, ONE, Tunable, "ESO scaling gain l", "l > 0", |_, _, v| positive(v)),
     scalar!("h", h, ONE, Tunable, "ESO gain h", "h > l", |c, _, v| v.is_finite() && v > c.l),
     scalar!("a1", a1, ONE, Tunable, "ESO gain a1", "a1 > 0 (A Hurwitz)", |_, _, v| positive(v)),

@@ -319,6 +319,7 @@ impl TrackingController {
         let b_du = || self.model.input_gain(&p.kin, &(p.out.u - p.out.u_raw));
         let aux = self.law.advance_auxiliary(&p.lambda, b_du, h, n);
         check_finite("x1_hat", &est.x1)?;
+        check_finite("d_rate_hat", &est.d_rate)?;
         for ((name, bound), v) in DIVERGENCE_BOUNDS.iter().zip([&est.x2, &est.d]) {
             check_bounded(name, v, *bound)?;
         }
@@ -331,6 +332,7 @@ impl TrackingController {
             lambda1: aux.lambda1,
             lambda2: aux.lambda2,
             interval: core::array::from_fn(|g| if p.out.fresh.group(g) { h } else { p.interval[g] + h }),
+            d_rate_hat: est.d_rate,
         };
         self.initialized = true;
         self.pending = None;
@@ -374,7 +376,7 @@ impl TrackingController {
         let lambda = AuxState { lambda1: state.lambda1, lambda2: state.lambda2 };
         let b_du = || self.model.input_gain(kin, &(out.u - out.u_raw));
         let (lambda1, lambda2) = self.law.auxiliary_derivative(&lambda, b_du);
-        ControllerState { x1_hat, x2_hat, d_hat, lambda1, lambda2, interval: [0.0; 2] }
+        ControllerState { x1_hat, x2_hat, d_hat, lambda1, lambda2, interval: [0.0; 2], d_rate_hat: Vector6::zeros() }
     }
 }
 

@@ -26,6 +26,9 @@ pub struct ControllerState {
     /// \[s\], the interval its next correction's gains follow; 0 before the first. With every
     /// sample fresh, both are the last committed interval.
     pub interval: [f64; 2],
+    /// Observer estimate of D's rate (`disturbance_model = "ramp"`; zero otherwise).
+    #[serde(default)]
+    pub d_rate_hat: Vector6,
 }
 
 impl OdeState for ControllerState {
@@ -38,6 +41,7 @@ impl OdeState for ControllerState {
             lambda1: self.lambda1 + k.lambda1 * h,
             lambda2: self.lambda2 + k.lambda2 * h,
             interval: self.interval,
+            d_rate_hat: self.d_rate_hat + k.d_rate_hat * h,
         }
     }
 }
@@ -49,10 +53,11 @@ impl ControllerState {
             && all_finite(&self.d_hat)
             && all_finite(&self.lambda1)
             && all_finite(&self.lambda2)
+            && all_finite(&self.d_rate_hat)
             && self.interval.iter().all(|i| i.is_finite() && *i >= 0.0)
     }
 
     pub(crate) fn estimate(&self) -> Estimate {
-        Estimate { x1: self.x1_hat, x2: self.x2_hat, d: self.d_hat }
+        Estimate { x1: self.x1_hat, x2: self.x2_hat, d: self.d_hat, d_rate: self.d_rate_hat }
     }
 }

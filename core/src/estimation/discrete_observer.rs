@@ -16,8 +16,15 @@
 //!
 //! A channel with a declared measurement noise std sigma > 0 uses instead the steady-state
 //! Kalman gains of the same model ([`crate::estimation::kalman`]; docs/control.md, "Declared measurement
-//! noise"), with its disturbance rate q as the process noise.
-use crate::config::controller::ControllerConfig;
+//! noise"), with its disturbance rate q as the process noise. Under `disturbance_model = "ramp"`
+//! such a channel also estimates D's rate D_dot (docs/control.md, "Ramp disturbance model"):
+//!
+//! ```text
+//! correct:  ... and D_dot_hat = D_dot_hat- + L4 e
+//! predict:  x1_hat- += T^3/6 D_dot_hat,  x2_hat- += T^2/2 D_dot_hat,  D_hat- = D_hat + T D_dot_hat
+//! gains:    (L1, L2, L3, L4) the steady-state Kalman gains of the four-state model
+//! ```
+use crate::config::controller::{ControllerConfig, DisturbanceModel};
 use crate::estimation::kalman::{self, Pole};
 use crate::estimation::sampled_observer::{
     Estimate, Freshness, HeldSample, ObserverKind, SampledObserver, SamplingAdvice,
@@ -34,6 +41,8 @@ pub struct DiscreteObserver {
     omega_o: Vector6,
     noise: Vector6,
     rate: Vector6,
+    model: DisturbanceModel,
+    rate_change: Vector6,
     /// The gains per measurement group and interval.
     cache: GainCache,
 }
@@ -61,6 +70,8 @@ pub struct CorrectionGains {
     pub l2: Vector6,
     /// L3 = (1 - beta)^3 / T^2 [1/s^2].
     pub l3: Vector6,
+    /// L4 [1/s^3]: the gain of D's rate under the ramp model (zero elsewhere).
+    pub l4: Vector6,
 }
 
 impl DiscreteObserver {
@@ -77,6 +88,8 @@ impl DiscreteObserver {
             omega_o: v(&c.omega_o),
             noise: v(&c.measurement_noise),
             rate: v(&c.disturbance_rate),
+            model: c.disturbance_model,
+            rate_change: v(&c.disturbance_rate_change),
             cache: GainCache::default(),
         }
     }
@@ -100,9 +113,14 @@ impl DiscreteObserver {
             l1: beta.map(|b| 1.0 - b * b * b),
             l2: Vector6::from_fn(|i, _| 3.0 * one_minus[i] * one_minus[i] * (1.0 + beta[i]) / (2.0 * t)),
             l3: one_minus.map(|m| m * m * m / (t * t)),
+            l4: Vector6::zeros(),
         };
         for i in 0..6 {
-            if self.noise[i] > 0.0 {
+            if self.noise[i] > 0.0 && self.model == DisturbanceModel::Ramp {
+                if let Some(k) = kalman::ramp_steady_state_gain(t, self.noise[i], self.rate_change[i]) {
+                    (g.l1[i], g.l2[i], g.l3[i], g.l4[i]) = (k[0], k[1], k[2], k[3]);
+                }
+            } else if self.noise[i] > 0.0 {
                 // Validated sigma, q > 0 and T > 0 always have a solution; were the doubling ever
                 // to fail, the channel keeps its pole-placement gains rather than no correction.
                 if let Some(k) = kalman::steady_state_gain(t, self.noise[i], self.rate[i]) {
@@ -117,10 +135,29 @@ impl DiscreteObserver {
     /// e+ = (I - K H) A e+ (docs/control.md): what the boundaries report.
     pub fn report(&self, t: f64) -> ObserverReport {
         let gains = self.gains(t);
+        let ramp = |i: usize| self.noise[i] > 0.0 && self.model == DisturbanceModel::Ramp;
         let poles = core::array::from_fn(|i| {
-            kalman::eigenvalues(&kalman::error_transition(t, &Vector3::new(gains.l1[i], gains.l2[i], gains.l3[i])))
+            if ramp(i) {
+                let k = kalman::Vector4::new(gains.l1[i], gains.l2[i], gains.l3[i], gains.l4[i]);
+                let p = kalman::eigenvalues4(&kalman::ramp_error_transition(t, &k));
+                [p[0], p[1], p[2]]
+            } else {
+                kalman::eigenvalues(&kalman::error_transition(t, &Vector3::new(gains.l1[i], gains.l2[i], gains.l3[i])))
+            }
         });
-        ObserverReport { sample_time: t, declared: core::array::from_fn(|i| self.noise[i] > 0.0), gains, poles }
+        let fourth_pole = core::array::from_fn(|i| {
+            ramp(i).then(|| {
+                let k = kalman::Vector4::new(gains.l1[i], gains.l2[i], gains.l3[i], gains.l4[i]);
+                kalman::eigenvalues4(&kalman::ramp_error_transition(t, &k))[3]
+            })
+        });
+        ObserverReport {
+            sample_time: t,
+            declared: core::array::from_fn(|i| self.noise[i] > 0.0),
+            gains,
+            poles,
+            fourth_pole,
+        }
     }
 
     /// The gains of group g (0 position, 1 attitude) for `interval`, from the memo, computed
@@ -150,7 +187,8 @@ impl DiscreteObserver {
         for g in (0..2).filter(|&g| due(g)) {
             let full = Self::correct_with(&self.cached_gains(g, interval[g]), prior, y);
             for i in 3 * g..3 * g + 3 {
-                (post.x1[i], post.x2[i], post.d[i]) = (full.x1[i], full.x2[i], full.d[i]);
+                (post.x1[i], post.x2[i], post.d[i], post.d_rate[i]) =
+                    (full.x1[i], full.x2[i], full.d[i], full.d_rate[i]);
             }
         }
         post
@@ -163,6 +201,7 @@ impl DiscreteObserver {
             x1: prior.x1 + g.l1.component_mul(&e),
             x2: prior.x2 + g.l2.component_mul(&e),
             d: prior.d + g.l3.component_mul(&e),
+            d_rate: prior.d_rate + g.l4.component_mul(&e),
         }
     }
 }
@@ -176,8 +215,11 @@ pub struct ObserverReport {
     pub declared: [bool; 6],
     /// L1, L2, L3 per channel.
     pub gains: CorrectionGains,
-    /// The three discrete poles per channel (equivalent rate: [`Pole::rate`]).
+    /// The three discrete poles per channel (equivalent rate: [`Pole::rate`]); under the ramp
+    /// model the three largest of its four.
     pub poles: [[Pole; 3]; 6],
+    /// The ramp model's fourth (smallest) pole per channel; None under the constant model.
+    pub fourth_pole: [Option<Pole>; 6],
 }
 
 impl SampledObserver for DiscreteObserver {
@@ -193,7 +235,10 @@ impl SampledObserver for DiscreteObserver {
     /// not needed (the prediction is exact for a held acceleration).
     fn predict(&self, post: &Estimate, held: &HeldSample<'_>, h: f64, _substeps: u32) -> Estimate {
         let accel = held.drift + held.b_usat + post.d;
-        predict_held(post, &accel, h)
+        match self.model {
+            DisturbanceModel::Constant => predict_held(post, &accel, h),
+            DisturbanceModel::Ramp => predict_ramp(post, &accel, h),
+        }
     }
 
     fn sampling_advice(&self, h: f64) -> Option<SamplingAdvice> {
@@ -208,7 +253,19 @@ impl SampledObserver for DiscreteObserver {
 
 /// The zero-order-hold solution over t of x1'' = accel: x1 + t x2 + t^2/2 a, x2 + t a, D.
 pub fn predict_held(post: &Estimate, accel: &Vector6, t: f64) -> Estimate {
-    Estimate { x1: post.x1 + post.x2 * t + accel * (0.5 * t * t), x2: post.x2 + accel * t, d: post.d }
+    Estimate { x1: post.x1 + post.x2 * t + accel * (0.5 * t * t), x2: post.x2 + accel * t, ..*post }
+}
+
+/// The same with D growing at D_dot_hat over t (the ramp model; `accel` holds D_hat at the
+/// start): x1 + t x2 + t^2/2 a + t^3/6 D_dot, x2 + t a + t^2/2 D_dot, D + t D_dot, D_dot.
+pub fn predict_ramp(post: &Estimate, accel: &Vector6, t: f64) -> Estimate {
+    let r = post.d_rate;
+    Estimate {
+        x1: post.x1 + post.x2 * t + accel * (0.5 * t * t) + r * (t * t * t / 6.0),
+        x2: post.x2 + accel * t + r * (0.5 * t * t),
+        d: post.d + r * t,
+        d_rate: r,
+    }
 }
 
 #[cfg(test)]
@@ -241,6 +298,55 @@ mod tests {
             x2 += dv * t;
         }
         (ev, ed)
+    }
+
+    /// The a-posteriori D error after `n` samples of a noiseless channel whose D ramps at `rate`
+    /// (x1'' = D = rate t), observed with declared noise 0.02 under `model`.
+    fn ramp_lag(model: DisturbanceModel, rate: f64, n: usize) -> (f64, f64) {
+        let c = ControllerConfig { measurement_noise: [0.02; 6], disturbance_model: model, ..Default::default() };
+        let o = DiscreteObserver::of(&c);
+        let t = 0.01;
+        let (mut x1, mut x2, mut time) = (Vector6::zeros(), Vector6::zeros(), 0.0);
+        let mut prior = Estimate::default();
+        let mut post = prior;
+        for k in 0..n {
+            post = o.correct(&prior, &x1, if k == 0 { 0.0 } else { t });
+            // The model part of a is zero here: a = D_hat.
+            prior = match model {
+                DisturbanceModel::Constant => predict_held(&post, &post.d, t),
+                DisturbanceModel::Ramp => predict_ramp(&post, &post.d, t),
+            };
+            // Exact over the sample: x1 gains x2 t + D t^2/2 + rate t^3/6.
+            let d = rate * time;
+            x1 += Vector6::repeat(x2[0] * t + d * t * t / 2.0 + rate * t * t * t / 6.0);
+            x2 += Vector6::repeat(d * t + rate * t * t / 2.0);
+            time += t;
+        }
+        ((post.d[0] - rate * (time - t)).abs(), (post.d_rate[0] - rate).abs())
+    }
+
+    #[test]
+    fn the_ramp_model_follows_a_ramping_disturbance_without_lag() {
+        // A ramp in D is a constant of the ramp model (D_dot is one of its states), so its
+        // steady-state error vanishes; the constant model treats the ramp as a random walk and
+        // lags it by a constant amount (its D estimate is a type-1 tracker of D).
+        let rate = 6.5e-3; // the paper's disturbance rate at t = 120 s [m/s^3]
+        let (ramp_d, ramp_rate) = ramp_lag(DisturbanceModel::Ramp, rate, 20_000);
+        let (constant_d, _) = ramp_lag(DisturbanceModel::Constant, rate, 20_000);
+        assert!(ramp_d < 1e-6 && ramp_rate < 1e-8, "ramp model: D error {ramp_d}, rate error {ramp_rate}");
+        assert!(constant_d > 1e-3, "the constant model lags: {constant_d}");
+    }
+
+    #[test]
+    fn the_ramp_gains_reduce_to_nothing_without_declared_noise() {
+        // The ramp model applies only where noise is declared: elsewhere the triple pole of
+        // omega_o and no rate state (L4 = 0), so an undeclared channel behaves exactly as before.
+        let c = ControllerConfig { disturbance_model: DisturbanceModel::Ramp, ..Default::default() };
+        let g = DiscreteObserver::of(&c).gains(0.01);
+        assert_eq!(g, DiscreteObserver::new(&[20.0; 6]).gains(0.01));
+        assert_eq!(g.l4, Vector6::zeros());
+        let r = DiscreteObserver::of(&ControllerConfig { measurement_noise: [0.02; 6], ..c }).report(0.01);
+        assert!(r.fourth_pole.iter().all(|p| p.is_some_and(|p| p.magnitude() < 1.0)), "{:?}", r.fourth_pole);
     }
 
     #[test]

@@ -98,7 +98,7 @@ impl SampledObserver for Observer {
                 }
             }
             let (x1, x2, d) = self.derivative(&e0, &s.x2, &s.d, &drift, &held.b_usat);
-            Estimate { x1, x2, d }
+            Estimate { x1, x2, d, d_rate: Vector6::zeros() }
         };
         let hs = h / substeps as f64;
         let mut x = *post;

@@ -24,12 +24,14 @@ pub struct Estimate {
     pub x2: Vector6,
     /// Estimate of the lumped disturbance D.
     pub d: Vector6,
+    /// Estimate of D's rate (the ramp disturbance model; zero under the constant model).
+    pub d_rate: Vector6,
 }
 
 impl OdeState for Estimate {
     #[inline]
     fn add_scaled(&self, k: &Self, h: f64) -> Self {
-        Self { x1: self.x1 + k.x1 * h, x2: self.x2 + k.x2 * h, d: self.d + k.d * h }
+        Self { x1: self.x1 + k.x1 * h, x2: self.x2 + k.x2 * h, d: self.d + k.d * h, d_rate: self.d_rate + k.d_rate * h }
     }
 }
 
