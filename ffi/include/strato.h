@@ -142,7 +142,8 @@
 
 /**
  * Major version of the layout of `strato_controller_config`. Version 4 (this header) added
- * `hold` and `route` after `helix` (the references STRATO_REFERENCE_HOLD and _ROUTE);
+ * `hold` and `route` after `helix` (the references STRATO_REFERENCE_HOLD and _ROUTE), and
+ * `disturbance_model` and `disturbance_rate_change` after `disturbance_rate`;
  * version 3 had added `measurement_noise` and `disturbance_rate` after `omega_o`, and
  * `error_source` after `switching`; version 2 the leading `size` field, `observer` and
  * `omega_o`. Configs of versions 1 to 3 are refused (`STRATO_STATUS_VERSION_MISMATCH`).
@@ -170,6 +171,17 @@
  * sample time up to 0.1 s).
  */
 #define STRATO_OBSERVER_DISCRETE 2
+
+/**
+ * `disturbance_model`: D a random walk, the three-state observer of the spec (the default).
+ */
+#define STRATO_DISTURBANCE_MODEL_CONSTANT 1
+
+/**
+ * `disturbance_model`: D a ramp whose rate is estimated too (docs/control.md, "Ramp disturbance
+ * model"); applies to channels with a declared measurement_noise.
+ */
+#define STRATO_DISTURBANCE_MODEL_RAMP 2
 
 /**
  * `switching`: sign(s), the paper's reaching law (the default).
@@ -700,6 +712,19 @@ typedef struct strato_controller_config {
      * Used only on channels with a declared measurement_noise.
      */
     double disturbance_rate[6];
+    /**
+     * Model of D on declared-noise channels: 1 = constant (a random walk: three states per
+     * channel), 2 = ramp (a fourth state estimates D's rate). Allowed: 1 (constant) or 2 (ramp).
+     * Default: 1 (constant). Macros: STRATO_DISTURBANCE_MODEL_CONSTANT, _RAMP.
+     */
+    int32_t disturbance_model;
+    /**
+     * Rate of change of D's rate under the ramp model (random-walk intensity q_r of its Kalman
+     * gains), per channel [m/s3.5, m/s3.5, m/s3.5, rad/s3.5, rad/s3.5, rad/s3.5]. Allowed:
+     * disturbance_rate_change > 0 (and finite). Default: 0.002, 0.002, 0.002, 0.0001, 0.0001,
+     * 0.0001. Used only with disturbance_model = 2, on channels with a declared measurement_noise.
+     */
+    double disturbance_rate_change[6];
     /**
      * ESO scaling gain l [1]. Allowed: l > 0. Default: 10.
      */

@@ -11,7 +11,8 @@ use strato_core::schema;
 use strato_core::{ConfigError, ControllerConfig, Helix, ReferenceSource};
 
 /// Major version of the layout of `strato_controller_config`. Version 4 (this header) added
-/// `hold` and `route` after `helix` (the references STRATO_REFERENCE_HOLD and _ROUTE);
+/// `hold` and `route` after `helix` (the references STRATO_REFERENCE_HOLD and _ROUTE), and
+/// `disturbance_model` and `disturbance_rate_change` after `disturbance_rate`;
 /// version 3 had added `measurement_noise` and `disturbance_rate` after `omega_o`, and
 /// `error_source` after `switching`; version 2 the leading `size` field, `observer` and
 /// `omega_o`. Configs of versions 1 to 3 are refused (`STRATO_STATUS_VERSION_MISMATCH`).
@@ -27,6 +28,11 @@ pub const STRATO_OBSERVER_ESO: i32 = 1;
 /// `observer`: the discrete-time ESO with bandwidth `omega_o` (the default; exact for any
 /// sample time up to 0.1 s).
 pub const STRATO_OBSERVER_DISCRETE: i32 = 2;
+/// `disturbance_model`: D a random walk, the three-state observer of the spec (the default).
+pub const STRATO_DISTURBANCE_MODEL_CONSTANT: i32 = 1;
+/// `disturbance_model`: D a ramp whose rate is estimated too (docs/control.md, "Ramp disturbance
+/// model"); applies to channels with a declared measurement_noise.
+pub const STRATO_DISTURBANCE_MODEL_RAMP: i32 = 2;
 /// `switching`: sign(s), the paper's reaching law (the default).
 pub const STRATO_SWITCHING_SIGN: i32 = 1;
 /// `switching`: sat(s / boundary_layer).
@@ -129,6 +135,15 @@ pub struct strato_controller_config {
     /// disturbance_rate > 0 (and finite). Default: 0.04, 0.04, 0.04, 0.0008, 0.0008, 0.0008.
     /// Used only on channels with a declared measurement_noise.
     pub disturbance_rate: [f64; 6],
+    /// Model of D on declared-noise channels: 1 = constant (a random walk: three states per
+    /// channel), 2 = ramp (a fourth state estimates D's rate). Allowed: 1 (constant) or 2 (ramp).
+    /// Default: 1 (constant). Macros: STRATO_DISTURBANCE_MODEL_CONSTANT, _RAMP.
+    pub disturbance_model: i32,
+    /// Rate of change of D's rate under the ramp model (random-walk intensity q_r of its Kalman
+    /// gains), per channel [m/s3.5, m/s3.5, m/s3.5, rad/s3.5, rad/s3.5, rad/s3.5]. Allowed:
+    /// disturbance_rate_change > 0 (and finite). Default: 0.002, 0.002, 0.002, 0.0001, 0.0001,
+    /// 0.0001. Used only with disturbance_model = 2, on channels with a declared measurement_noise.
+    pub disturbance_rate_change: [f64; 6],
     /// ESO scaling gain l [1]. Allowed: l > 0. Default: 10.
     pub l: f64,
     /// ESO gain h [1]. Allowed: h > l. Default: 50.
@@ -213,6 +228,8 @@ mirror!(
         omega_o,
         measurement_noise,
         disturbance_rate,
+        disturbance_model,
+        disturbance_rate_change,
         l,
         h,
         a1,

@@ -152,7 +152,7 @@ fn config_comments_are_the_parameter_table() {
 fn code_macros_are_the_table_codes() {
     // STRATO_LAW_*, STRATO_OBSERVER_*, STRATO_SWITCHING_* and STRATO_REFERENCE_* are core's codes.
     use strato::*;
-    let c_codes: [(&str, &[(i32, &str)]); 5] = [
+    let c_codes: [(&str, &[(i32, &str)]); 6] = [
         ("law", &[(STRATO_LAW_BNFTSMC, "bnftsmc"), (STRATO_LAW_BSMC, "bsmc")]),
         ("observer", &[(STRATO_OBSERVER_ESO, "eso"), (STRATO_OBSERVER_DISCRETE, "discrete")]),
         (
@@ -162,6 +162,10 @@ fn code_macros_are_the_table_codes() {
         (
             "error_source",
             &[(STRATO_ERROR_SOURCE_MEASUREMENT, "measurement"), (STRATO_ERROR_SOURCE_ESTIMATE, "estimate")],
+        ),
+        (
+            "disturbance_model",
+            &[(STRATO_DISTURBANCE_MODEL_CONSTANT, "constant"), (STRATO_DISTURBANCE_MODEL_RAMP, "ramp")],
         ),
         (
             "reference",

@@ -251,7 +251,7 @@ fn a_bad_wind_config_names_its_key_and_builds_nothing() {
     for (spoil, section, field, index) in cases {
         let mut cfg = airship_config();
         spoil(&mut cfg);
-        let sentinel = 0x1 as *mut strato_airship;
+        let sentinel = std::ptr::dangling_mut::<strato_airship>();
         let (mut out, mut err) = (sentinel, unsafe { std::mem::zeroed::<strato_config_error>() });
         assert_eq!(unsafe { strato_airship_new(&cfg, &mut out, &mut err) }, strato_status::InvalidConfig, "{field}");
         assert_eq!(out, sentinel, "{field}: no handle written");

@@ -393,7 +393,7 @@ impl<M: Model> Run<M> {
                 let s = unsafe {
                     api::setup_experiment::<M>(c, 0, 0.0, *start, stop.is_some() as i32, stop.unwrap_or(0.0))
                 };
-                let valid = start.is_finite() && stop.map_or(true, |t| t.is_finite() && t >= *start);
+                let valid = start.is_finite() && stop.is_none_or(|t| t.is_finite() && t >= *start);
                 let want: &[fmi2Status] = if valid { &[OK] } else { &[ERROR] };
                 if self.check(k, Function::SetupExperiment, s, want, before, "fmi2SetupExperiment") && s == OK {
                     let inst = &mut self.insts[k];
@@ -503,7 +503,7 @@ impl<M: Model> Run<M> {
                 let t = time + offset;
                 let s = unsafe { api::do_step::<M>(c, t, *h, 1) };
                 let on_time = (t - time).abs() <= TIME_TOLERANCE * time.abs().max(1.0);
-                let in_stop = stop.map_or(true, |stop| t + h <= stop + TIME_TOLERANCE * stop.abs().max(1.0));
+                let in_stop = stop.is_none_or(|stop| t + h <= stop + TIME_TOLERANCE * stop.abs().max(1.0));
                 let valid = *h > 0.0 && h.is_finite() && on_time && in_stop;
                 let want: &[fmi2Status] = if valid { &[OK, DISCARD, ERROR] } else { &[ERROR] };
                 if self.check(k, Function::DoStep, s, want, before, "fmi2DoStep") {

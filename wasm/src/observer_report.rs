@@ -23,6 +23,11 @@ struct Channel {
     /// -ln|z| / T [rad/s]: the continuous-time bandwidth each pole is equivalent to (what
     /// omega_o means for the triple pole); null for a deadbeat pole.
     rates: [f64; 3],
+    /// Ramp disturbance model only (declared channels): L4 and the fourth pole [re, im].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    l4: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fourth_pole: Option<[f64; 2]>,
 }
 
 /// `{sample_time, channels: [{axis, declared_noise, l1, l2, l3, poles: [[re, im] x 3], rates:
@@ -38,6 +43,8 @@ pub fn to_json(r: &ObserverReport) -> String {
             l3: r.gains.l3[i],
             poles: r.poles[i].map(|p| [p.re, p.im]),
             rates: r.poles[i].map(|p| p.rate(t)),
+            l4: r.fourth_pole[i].map(|_| r.gains.l4[i]),
+            fourth_pole: r.fourth_pole[i].map(|p| [p.re, p.im]),
         })
         .collect();
     // Numbers, strings and booleans only; a deadbeat pole's infinite rate becomes JSON null.

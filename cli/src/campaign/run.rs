@@ -195,7 +195,7 @@ pub fn row(case: &Case, o: &Outcome) -> Vec<String> {
             r.push(fmt_opt(m.settle_0p1m));
             r.extend(crate::paper::table::input_groups(m).iter().map(|v| format!("{v}")));
         }
-        None => r.extend(std::iter::repeat(String::new()).take(METRIC_COLUMNS.len() - 1)),
+        None => r.extend(std::iter::repeat_n(String::new(), METRIC_COLUMNS.len() - 1)),
     }
     r.push(if o.pass { "1".into() } else { "0".into() });
     r

@@ -76,7 +76,7 @@ impl CsvSink {
         let groups =
             [Some(&state.x1), Some(&state.nu), x2.as_ref(), Some(&reference.pos), Some(&reference.vel), Some(&e)];
         let known = groups.into_iter().flat_map(|g| (0..6).map(move |i| g.map(|v| &v[i])));
-        let empty = std::iter::repeat(None).take(Sample::COLUMNS.len() - 1 - 36);
+        let empty = std::iter::repeat_n(None, Sample::COLUMNS.len() - 1 - 36);
         self.write_line(t, known.chain(empty))?;
         self.out.flush()
     }

@@ -119,7 +119,8 @@ impl<'a> Report<'a> {
 /// `"observer"` of `simulate --json`: the discrete observer's gains at the scenario's dt, per
 /// channel (docs/control.md, "Declared measurement noise"): L1, L2, L3, whether they are the
 /// Kalman gains of a declared noise, the three discrete poles [re, im] of the channel's error
-/// system and their equivalent rates -ln|z| / dt [rad/s].
+/// system and their equivalent rates -ln|z| / dt [rad/s]; under `disturbance_model = "ramp"`, on
+/// declared channels also L4 and the fourth pole (docs/control.md, "Ramp disturbance model").
 #[derive(serde::Serialize)]
 pub struct ObserverGains {
     sample_time: f64,
@@ -135,6 +136,10 @@ struct ChannelGains {
     l3: f64,
     poles: [[f64; 2]; 3],
     rates: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    l4: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fourth_pole: Option<[f64; 2]>,
 }
 
 impl ObserverGains {
@@ -153,6 +158,8 @@ impl ObserverGains {
                 l3: r.gains.l3[i],
                 poles: r.poles[i].map(|p| [p.re, p.im]),
                 rates: r.poles[i].map(|p| p.rate(s.dt)),
+                l4: r.fourth_pole[i].map(|_| r.gains.l4[i]),
+                fourth_pole: r.fourth_pole[i].map(|p| [p.re, p.im]),
             })
             .collect();
         Some(Self { sample_time: s.dt, channels })

@@ -230,6 +230,7 @@ codec_struct!(ControllerState {
     lambda1: Vector6,
     lambda2: Vector6,
     interval: [f64; 2],
+    d_rate_hat: Vector6,
 });
 codec_struct!(PlantState { x1: Vector6, nu: Vector6 });
 

@@ -19,8 +19,10 @@ pub const MAGIC: [u8; 16] = *b"STRATO-FMU-STATE";
 /// `ControllerState.interval`), its configuration the parameters measurement_noise[1..6] and
 /// disturbance_rate[1..6] (core's table), and the freshness inputs (one byte, core's bit mask).
 /// 6: the airship's values carry its wind inputs and wind-field parameters. 7: the
-/// controller's values carry the hold and route parameters.
-pub const VERSION: u32 = 7;
+/// controller's values carry the hold and route parameters. 8: the controller's state carries
+/// D's rate estimate (`ControllerState.d_rate_hat`, the ramp disturbance model) and its
+/// configuration disturbance_model and disturbance_rate_change[1..6] (core's table).
+pub const VERSION: u32 = 8;
 
 /// Everything an instance needs to resume: FMI phase, time, the model (variables and state).
 #[derive(Debug, Clone)]
@@ -107,7 +109,7 @@ impl<M: Model> Snapshot<M> {
         let phase = Phase::take(&mut r)?;
         let (time, start_time) = (f64::take(&mut r)?, f64::take(&mut r)?);
         let stop_time = <Option<f64> as Codec>::take(&mut r)?;
-        if !(time.is_finite() && start_time.is_finite() && stop_time.map_or(true, f64::is_finite)) {
+        if !(time.is_finite() && start_time.is_finite() && stop_time.is_none_or(f64::is_finite)) {
             return Err("non-finite time in serialized state".into());
         }
         let model = M::load(M::Saved::take(&mut r)?)?;

@@ -42,11 +42,16 @@ pub enum Unit {
     MetrePerSecond2p5,
     /// rad/s2.5 = rad/s^2 per sqrt(s) (`disturbance_rate` on attitude).
     RadianPerSecond2p5,
+    /// m/s3.5 = m/s^3 per sqrt(s): the intensity of a random walk of an acceleration's rate
+    /// (`disturbance_rate_change` on position).
+    MetrePerSecond3p5,
+    /// rad/s3.5 = rad/s^3 per sqrt(s) (`disturbance_rate_change` on attitude).
+    RadianPerSecond3p5,
 }
 
 impl Unit {
     /// Every unit, in `<UnitDefinitions>` order.
-    pub const ALL: [Unit; 17] = [
+    pub const ALL: [Unit; 19] = [
         Unit::Metre,
         Unit::Radian,
         Unit::MetrePerSecond,
@@ -64,6 +69,8 @@ impl Unit {
         Unit::PerSecond,
         Unit::MetrePerSecond2p5,
         Unit::RadianPerSecond2p5,
+        Unit::MetrePerSecond3p5,
+        Unit::RadianPerSecond3p5,
     ];
 
     /// Units of x1 (position, attitude) per axis x, y, z, phi, theta, psi.
@@ -119,6 +126,8 @@ impl Unit {
             Unit::PerSecond => "1/s",
             Unit::MetrePerSecond2p5 => "m/s2.5",
             Unit::RadianPerSecond2p5 => "rad/s2.5",
+            Unit::MetrePerSecond3p5 => "m/s3.5",
+            Unit::RadianPerSecond3p5 => "rad/s3.5",
         }
     }
 
@@ -143,6 +152,8 @@ impl Unit {
             Unit::PerSecond => "Frequency",
             Unit::MetrePerSecond2p5 => "DisturbanceRate",
             Unit::RadianPerSecond2p5 => "AngularDisturbanceRate",
+            Unit::MetrePerSecond3p5 => "DisturbanceRateChange",
+            Unit::RadianPerSecond3p5 => "AngularDisturbanceRateChange",
         }
     }
 
@@ -167,7 +178,9 @@ impl Unit {
             Unit::Second => [0, 0, 1, 0],
             Unit::PerRadian => [0, 0, 0, -1],
             Unit::PerSecond => [0, 0, -1, 0],
-            Unit::MetrePerSecond2p5 | Unit::RadianPerSecond2p5 => return None,
+            Unit::MetrePerSecond2p5 | Unit::RadianPerSecond2p5 | Unit::MetrePerSecond3p5 | Unit::RadianPerSecond3p5 => {
+                return None
+            }
         })
     }
 }
