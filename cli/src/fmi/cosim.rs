@@ -16,8 +16,8 @@ use std::path::Path;
 use strato_core::noise::NoiseSource;
 use strato_core::schema;
 use strato_core::{
-    ControllerConfig, Disturbance, Measurement, Metrics, MetricsAccumulator, Reference, ReferenceSource, Scenario,
-    Sensors, Simulation, Vector6, AXES, INPUTS,
+    Atmosphere, ControllerConfig, Disturbance, Measurement, Metrics, MetricsAccumulator, Reference, ReferenceSource,
+    Scenario, Sensors, Simulation, Vector6, WindConfig, AXES, INPUTS,
 };
 
 /// The plant's initial-state parameters, x1(0) then nu(0) (the packaged airship's names).
@@ -167,6 +167,25 @@ impl FmuPair {
                 ));
             }
         }
+        // The wind field goes to the plant FMU's wind.<key> parameters (core's table); what it
+        // has no parameter for is refused rather than silently flown in still air.
+        if !s.wind.profile.as_slice().is_empty() {
+            why.push("wind.profile: the plant FMU has no profile parameters (allowed in FMU mode: none)".into());
+        }
+        if s.atmosphere != Atmosphere::Constant {
+            why.push(
+                "atmosphere = \"isa\": the plant FMU has a constant density (allowed in FMU mode: constant)".into(),
+            );
+        }
+        let calm = WindConfig::default();
+        for p in schema::WIND.iter() {
+            for i in 0..p.channels {
+                let (name, v) = (format!("wind.{}", p.channel_name(i)), (p.get)(&s.wind, i));
+                if !self.plant_has(&name) && v != (p.get)(&calm, i) {
+                    why.push(format!("{name} = {v}: the plant FMU has no parameter {name}"));
+                }
+            }
+        }
         let x0 = initial(s);
         for (name, v) in INITIAL.iter().zip(x0) {
             if !self.plant_has(name) {
@@ -217,6 +236,14 @@ impl FmuPair {
         }
         if self.plant_has("max_step") {
             plant.set(self.plant_name("max_step"), s.plant_step())?;
+        }
+        for p in schema::WIND.iter() {
+            for i in 0..p.channels {
+                let name = format!("wind.{}", p.channel_name(i));
+                if self.plant_has(&name) {
+                    plant.set(self.plant_name(&name), (p.get)(&s.wind, i))?;
+                }
+            }
         }
         plant.exit_initialization()?;
 
