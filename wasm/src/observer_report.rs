@@ -1,54 +1,15 @@
 //! Core's [`ObserverReport`] (the discrete observer's effective gains at a sample time and the
 //! poles of each channel's error system, docs/control.md "Declared measurement noise") as the
 //! JSON object JavaScript reads: the shape of the `"observer"` field of `strato simulate --json`,
-//! so that one reader serves both. Nothing is computed here but core's own `Pole::rate`.
-use serde::Serialize;
+//! so that one reader serves both: core's [`ObserverReport::summary`], serialized.
 use strato_core::ObserverReport;
 
-#[derive(Serialize)]
-struct Report {
-    sample_time: f64,
-    channels: Vec<Channel>,
-}
-
-#[derive(Serialize)]
-struct Channel {
-    axis: &'static str,
-    declared_noise: bool,
-    l1: f64,
-    l2: f64,
-    l3: f64,
-    /// The three discrete poles [re, im].
-    poles: [[f64; 2]; 3],
-    /// -ln|z| / T [rad/s]: the continuous-time bandwidth each pole is equivalent to (what
-    /// omega_o means for the triple pole); null for a deadbeat pole.
-    rates: [f64; 3],
-    /// Ramp disturbance model only (declared channels): L4 and the fourth pole [re, im].
-    #[serde(skip_serializing_if = "Option::is_none")]
-    l4: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    fourth_pole: Option<[f64; 2]>,
-}
-
 /// `{sample_time, channels: [{axis, declared_noise, l1, l2, l3, poles: [[re, im] x 3], rates:
-/// [3]}] x 6}`, channels in the order x, y, z, phi, theta, psi.
+/// [3] (, l4, fourth_pole on ramp-model channels)}] x 6}`, channels in the order x, y, z, phi,
+/// theta, psi: core's [`ObserverReport::summary`].
 pub fn to_json(r: &ObserverReport) -> String {
-    let t = r.sample_time;
-    let channels = (0..6)
-        .map(|i| Channel {
-            axis: strato_core::AXES[i],
-            declared_noise: r.declared[i],
-            l1: r.gains.l1[i],
-            l2: r.gains.l2[i],
-            l3: r.gains.l3[i],
-            poles: r.poles[i].map(|p| [p.re, p.im]),
-            rates: r.poles[i].map(|p| p.rate(t)),
-            l4: r.fourth_pole[i].map(|_| r.gains.l4[i]),
-            fourth_pole: r.fourth_pole[i].map(|p| [p.re, p.im]),
-        })
-        .collect();
     // Numbers, strings and booleans only; a deadbeat pole's infinite rate becomes JSON null.
-    serde_json::to_string(&Report { sample_time: t, channels }).unwrap_or_default()
+    serde_json::to_string(&r.summary()).unwrap_or_default()
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ pub mod score;
 use crate::exit::{refused, Failure};
 use csv::CsvSink;
 use std::path::Path;
+use strato_core::estimation::report::ReportSummary;
 use strato_core::{Law, Measurement, Metrics, ObserverKind, Preset, Scenario, Simulation, StepError};
 
 /// Command-line overrides of the scenario.
@@ -101,7 +102,7 @@ pub struct Report<'a> {
     final_attitude_error: f64,
     /// The discrete observer's effective gains and poles (sampled runs with it only).
     #[serde(skip_serializing_if = "Option::is_none")]
-    observer: Option<ObserverGains>,
+    observer: Option<ReportSummary>,
 }
 
 impl<'a> Report<'a> {
@@ -116,54 +117,12 @@ impl<'a> Report<'a> {
     }
 }
 
-/// `"observer"` of `simulate --json`: the discrete observer's gains at the scenario's dt, per
-/// channel (docs/control.md, "Declared measurement noise"): L1, L2, L3, whether they are the
-/// Kalman gains of a declared noise, the three discrete poles [re, im] of the channel's error
-/// system and their equivalent rates -ln|z| / dt [rad/s]; under `disturbance_model = "ramp"`, on
-/// declared channels also L4 and the fourth pole (docs/control.md, "Ramp disturbance model").
-#[derive(serde::Serialize)]
-pub struct ObserverGains {
-    sample_time: f64,
-    channels: Vec<ChannelGains>,
-}
-
-#[derive(serde::Serialize)]
-struct ChannelGains {
-    axis: &'static str,
-    declared_noise: bool,
-    l1: f64,
-    l2: f64,
-    l3: f64,
-    poles: [[f64; 2]; 3],
-    rates: [f64; 3],
-    #[serde(skip_serializing_if = "Option::is_none")]
-    l4: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    fourth_pole: Option<[f64; 2]>,
-}
-
-impl ObserverGains {
-    /// The report of a sampled scenario with the discrete observer, else None.
-    pub fn of(s: &Scenario, sim: &Simulation) -> Option<Self> {
-        if s.measurement != Measurement::Sampled || s.controller.observer != ObserverKind::Discrete {
-            return None;
-        }
-        let r = sim.controller().observer_report(s.dt);
-        let channels = (0..6)
-            .map(|i| ChannelGains {
-                axis: strato_core::AXES[i],
-                declared_noise: r.declared[i],
-                l1: r.gains.l1[i],
-                l2: r.gains.l2[i],
-                l3: r.gains.l3[i],
-                poles: r.poles[i].map(|p| [p.re, p.im]),
-                rates: r.poles[i].map(|p| p.rate(s.dt)),
-                l4: r.fourth_pole[i].map(|_| r.gains.l4[i]),
-                fourth_pole: r.fourth_pole[i].map(|p| [p.re, p.im]),
-            })
-            .collect();
-        Some(Self { sample_time: s.dt, channels })
-    }
+/// `"observer"` of `simulate --json`: the discrete observer's gains at the scenario's dt, in
+/// core's report shape ([`strato_core::estimation::report`]), for a sampled scenario with the
+/// discrete observer, else None.
+fn observer_gains(s: &Scenario, sim: &Simulation) -> Option<ReportSummary> {
+    (s.measurement == Measurement::Sampled && s.controller.observer == ObserverKind::Discrete)
+        .then(|| sim.controller().observer_report(s.dt).summary())
 }
 
 /// "20 rad/s" when all six channels agree, else the six values.
@@ -211,7 +170,7 @@ pub fn run(mut s: Scenario, o: &Overrides, json: bool, csv: Option<&Path>) -> Re
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     if json {
-        let report = Report { observer: ObserverGains::of(&s, &sim), ..Report::of(&metrics) };
+        let report = Report { observer: observer_gains(&s, &sim), ..Report::of(&metrics) };
         let _ = writeln!(out, "{}", serde_json::to_string(&report).expect("metrics serialise"));
     } else {
         let observer = match s.measurement {
