@@ -109,17 +109,7 @@ pub fn find<C>(table: &'static [Parameter<C>], key: &str) -> Option<&'static Par
     table.iter().find(|p| p.key == key)
 }
 
-const ONE: [&str; 6] = ["1"; 6];
-const PER_SECOND: [&str; 6] = ["1/s"; 6];
-const RATE: [&str; 6] = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"];
-const ACCEL: [&str; 6] = ["m/s2", "m/s2", "m/s2", "rad/s2", "rad/s2", "rad/s2"];
-const INPUT: [&str; 6] = ["N", "N", "N", "N.m", "N.m", "N.m"];
-const BANDWIDTH: [&str; 6] = ["rad/s"; 6];
-const SECOND: [&str; 6] = ["s"; 6];
-const NOISE: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
-/// Units of q: m/s^2 per sqrt(s) and rad/s^2 per sqrt(s) (FMU unit names m/s2.5, rad/s2.5).
-const DISTURBANCE_RATE: [&str; 6] = ["m/s2.5", "m/s2.5", "m/s2.5", "rad/s2.5", "rad/s2.5", "rad/s2.5"];
-const DISTURBANCE_RATE_CHANGE: [&str; 6] = ["m/s3.5", "m/s3.5", "m/s3.5", "rad/s3.5", "rad/s3.5", "rad/s3.5"];
+use crate::config::units::*;
 
 fn finite(v: f64) -> bool {
     v.is_finite()
