@@ -4,7 +4,8 @@
 # law, is 280 CPU-seconds: too slow for every run), its files must be scenarios strato accepts,
 # name their tune on the line tune/output.rs writes, and agree with the shipped files on every
 # line but the comments and the tuned gains (the base scenario and the file format have not
-# drifted); the budget-16 tune run twice gives the same files byte for byte.
+# drifted). That a tune is deterministic (the same seed and budget give the same bytes at any
+# --jobs) is cli/tests/tune.rs's, on a shorter campaign: one budget-16 regeneration here.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -17,7 +18,6 @@ fail=0
 check() { if eval "$2"; then pass=$((pass + 1)); echo "[tune] ok: $1"; else fail=$((fail + 1)); echo "[tune] FAILED: $1"; fi; }
 
 BUDGET=16 DEST="$out/a" scenarios/tuned/regenerate.sh
-BUDGET=16 DEST="$out/b" scenarios/tuned/regenerate.sh > /dev/null
 # Lines that a tune moves: the gains of either law.
 gains='^(r1|r2|k1|k2|c1|c2|rho_s|eta) = '
 for law in bnftsmc bsmc; do
@@ -30,7 +30,6 @@ for law in bnftsmc bsmc; do
     "grep -Eq '^# Tuned by \`strato tune paper.toml --law $law --budget [0-9]+ --seed [0-9]+\`' '$shipped'"
   check "$law: the shipped file agrees with a fresh tune outside the gains (else run scenarios/tuned/regenerate.sh)" \
     "diff <(grep -v '^#' '$shipped' | grep -Ev '$gains') <(grep -v '^#' '$fresh' | grep -Ev '$gains')"
-  check "$law: the same seed and budget give the same file" "cmp -s '$fresh' '$out/b/$law.toml'"
 done
 echo "tune: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
