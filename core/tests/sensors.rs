@@ -137,6 +137,41 @@ fn the_ramp_model_flies_the_outage_within_the_goal() {
     }
 }
 
+/// The measurements docs/control.md quotes for the ramp model, printed: the outage peaks of
+/// seeds 1-8 for both disturbance models, and RMS |zeta_e| over t >= 100 s (mean of 4 seeds) per
+/// sensor class, law and model. Slow (about 100 runs of 200 s): run it with
+/// `cargo test --release -p strato-core --test sensors -- --ignored ramp_model_measurements --nocapture`.
+#[test]
+#[ignore = "a measurement that prints the docs' table; several minutes"]
+fn ramp_model_measurements() {
+    let models = [DisturbanceModel::Constant, DisturbanceModel::Ramp];
+    for law in [Law::Bnftsmc, Law::Bsmc] {
+        for model in models {
+            let peaks: Vec<f64> = (1..=8).map(|seed| outage_peak_with(law, seed, true, model)).collect();
+            println!("outage {law:?} {model:?}: {peaks:.2?}, mean {:.2} m", peaks.iter().sum::<f64>() / 8.0);
+        }
+    }
+    for sensor in [PositionSensor::Rtk, PositionSensor::Sbas, PositionSensor::Gps] {
+        for rate in [0.0, 10.0] {
+            for law in [Law::Bnftsmc, Law::Bsmc] {
+                for model in models {
+                    let (pos, att) = mean_rms(4, |seed| {
+                        let mut sc = declared(scenario(law, sensor, seed));
+                        sc.duration = 200.0;
+                        sc.sensors.position_rate = rate;
+                        sc.controller.disturbance_model = model;
+                        sc
+                    });
+                    println!(
+                        "{sensor:?} at {rate} Hz (0: every sample) {law:?} {model:?}: RMS {pos:.4} m, {:.2} mrad",
+                        att * 1e3
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn the_estimate_as_tracking_error_removes_bnftsmc_noise_amplification() {
     // With 2.5 m GPS noise, e1 from the measurement puts the raw noise into phi1 and phi2, which
