@@ -135,22 +135,20 @@ impl DiscreteObserver {
     /// e+ = (I - K H) A e+ (docs/control.md): what the boundaries report.
     pub fn report(&self, t: f64) -> ObserverReport {
         let gains = self.correction_gains(t);
-        let ramp = |i: usize| self.noise[i] > 0.0 && self.model == DisturbanceModel::Ramp;
-        let poles = core::array::from_fn(|i| {
-            if ramp(i) {
+        // The ramp model's four poles, once per ramp channel (the report takes three and the fourth).
+        let ramp: [Option<[Pole; 4]>; 6] = core::array::from_fn(|i| {
+            (self.noise[i] > 0.0 && self.model == DisturbanceModel::Ramp).then(|| {
                 let k = kalman::Vector4::new(gains.l1[i], gains.l2[i], gains.l3[i], gains.l4[i]);
-                let p = kalman::eigenvalues4(&kalman::ramp_error_transition(t, &k));
-                [p[0], p[1], p[2]]
-            } else {
+                kalman::eigenvalues4(&kalman::ramp_error_transition(t, &k))
+            })
+        });
+        let poles = core::array::from_fn(|i| match ramp[i] {
+            Some(p) => [p[0], p[1], p[2]],
+            None => {
                 kalman::eigenvalues(&kalman::error_transition(t, &Vector3::new(gains.l1[i], gains.l2[i], gains.l3[i])))
             }
         });
-        let fourth_pole = core::array::from_fn(|i| {
-            ramp(i).then(|| {
-                let k = kalman::Vector4::new(gains.l1[i], gains.l2[i], gains.l3[i], gains.l4[i]);
-                kalman::eigenvalues4(&kalman::ramp_error_transition(t, &k))[3]
-            })
-        });
+        let fourth_pole = ramp.map(|p| p.map(|p| p[3]));
         ObserverReport {
             sample_time: t,
             declared: core::array::from_fn(|i| self.noise[i] > 0.0),
